@@ -4,12 +4,19 @@
 // Structure of this file:
 //   1. settings and names;
 //   2. clip statistics (entropy, activity) and the interval speed;
-//   3. Measure: Algorithm 1's D for a list of chosen frames, evaluated fast (it is called
-//      thousands of times per interval) on the same cubics as Curve2D;
+//   3. Measure: Algorithm 1's D for a list of chosen frames on the same cubics as Curve2D,
+//      accurately (error-bounded quadrature: every reported D) and as an estimate (fixed
+//      panels, all joints at once in single precision: what the searches compare, thousands
+//      of times per interval), both remembered per placement;
 //   4. Tsume: Algorithm 2's greedy steps and the final pass that restores C1/C2 (or says
 //      why it could not);
 //   5. even spacing;
-//   6. the automatic count.
+//   6. the automatic count (a pruned DTW equal to rebuild_error's).
+//
+// Speed (benchmarks/bench_partition.py, this machine): the paper-sized case took 13–17 ms
+// with the adaptive 8-point scheme on every evaluation; the estimate, the error-bounded
+// quadrature, the memo and the pruned DTW bring it near 1.5 ms (choosing the same frames
+// there).
 #include "monaca/partition.hpp"
 
 #include "monaca/dtw.hpp"
@@ -23,11 +30,13 @@
 #include <sstream>
 #include <string>
 #include <utility>
-#include <cstdio>
-#include <cstdlib>
 
 #if defined(__SSE2__) || defined(_M_X64)
 #include <emmintrin.h>
+#endif
+#if (defined(__GNUC__) || defined(__clang__)) && (defined(__x86_64__) || defined(__i386__))
+#include <immintrin.h>
+#define MONACA_PARTITION_AVX 1  // an AVX path chosen at run time (estimate()'s node loop)
 #endif
 
 namespace monaca {
@@ -431,18 +440,6 @@ double cubic_length(const Cubic& c) {
     return speed_integral(c.c1.x, c.c1.y, 2.0 * c.c2.x, 2.0 * c.c2.y, 3.0 * c.c3.x, 3.0 * c.c3.y);
 }
 
-// The searches' estimate of the same length: `panels` equal 8-point Gauss–Legendre panels, no
-// error control (see Measure::estimate for its accuracy and use).
-double coarse_length(const Cubic& c, int panels) {
-    if (c.c2 == Vec2(0.0) && c.c3 == Vec2(0.0)) return glm::length(c.c1);
-    SpeedPoly p{c.c1.x, c.c1.y, 2.0 * c.c2.x, 2.0 * c.c2.y, 3.0 * c.c3.x, 3.0 * c.c3.y};
-    const GaussRule& g = gauss_rules()[8];
-    const double hw = 0.5 / panels;
-    double sum = 0.0;
-    for (int k = 0; k < panels; ++k) sum += gauss_panel<8>(p, g, (2 * k + 1) * hw, hw);
-    return sum;
-}
-
 /// The interval's trajectories in a layout the inner loops like, and the work buffers for
 /// rebuilding the curves through any list of chosen frames. The cubics are those of
 /// curves.cpp (natural cubic: the same tridiagonal system, whose factorization depends on
@@ -476,6 +473,16 @@ public:
         // times its W_j, as the normalized lengths R_j of Algorithm 1 (spec §3.5 "weighted
         // over joints as in 3.4").
         for (int a = 0; a < A; ++a) eq2_weight_.push_back(weight_[a] / path_[a]);
+        // Frame-major copies for estimate(): the active joints of a frame side by side (padded
+        // with still zeros to a multiple of 4, so that four joints go through one SSE lane set).
+        lanes_ = (A + 3) / 4 * 4;
+        xs_.assign(static_cast<std::size_t>(frames_) * lanes_, 0.0);
+        ys_.assign(static_cast<std::size_t>(frames_) * lanes_, 0.0);
+        for (int k = 0; k < frames_; ++k)
+            for (int a = 0; a < A; ++a) {
+                xs_[static_cast<std::size_t>(k) * lanes_ + a] = at(a, k).x;
+                ys_[static_cast<std::size_t>(k) * lanes_ + a] = at(a, k).y;
+            }
     }
 
     int N() const { return N_; }
@@ -487,15 +494,20 @@ public:
     /// 1e-13 relative (speed_integral). O(A · m) segment lengths; the last few hundred
     /// placements are remembered (the searches revisit placements), so asking again costs a
     /// hash and a comparison.
-    void distances(const std::vector<int>& L, std::vector<double>& D) { lookup(L, D, true); }
+    void distances(const std::vector<int>& L, std::vector<double>& D) { lookup(L, D, kExact); }
 
     /// The same D with each segment length from fixed 8-point Gauss–Legendre panels (one per
-    /// 16 frames of the segment, at most 8) instead of the error-controlled quadrature:
-    /// about 5 times cheaper, and within about 1e-6 of D (relative) except where a joint's
-    /// speed nearly vanishes inside a segment (there the joint's share of that segment is
-    /// small). What the searches of Algorithm 2, the final pass and even spacing compare; every
-    /// reported D, and every check of C1/C2 that decides a result, is distances().
-    void estimate(const std::vector<int>& L, std::vector<double>& D) { lookup(L, D, type_ == CurveType::Linear); }
+    /// 16 frames of the segment, at most 8), all active joints at once in single precision
+    /// (compute_estimate): 5–10 times cheaper than distances(), and within about 1e-5 of it
+    /// (relative; up to 3e-4 where a joint's speed nearly vanishes inside a long segment, and
+    /// there that joint's share of the segment is small). What the searches of Algorithm 2,
+    /// the final pass and even spacing compare; every reported D, and the verdict on C1/C2,
+    /// is distances().
+    void estimate(const std::vector<int>& L, std::vector<double>& D) {
+        lookup(L, D, type_ == CurveType::Linear ? kExact : kEstimate);
+    }
+
+
     /// Weighted, scale-free curvature of the curves through L at knot index i, for the
     /// widening step of Algorithm 2 ("its end with the smaller curvature first"):
     /// Σ_j w_j κ_j(L_i) · P_j with P_j joint j's raw path in the interval (κ·P has no unit,
@@ -503,14 +515,21 @@ public:
     /// of the segment at the knot is needed: no quadrature.
     double curvature(const std::vector<int>& L, int i) {
         if (type_ == CurveType::Linear || still()) return 0.0;
-        const int m = static_cast<int>(L.size()) - 1;
-        prepare_knots(L);
+        const int m = static_cast<int>(L.size()) - 1, A = active();
+        if (L != curve_frames_) {  // the callers ask for both ends of a segment in turn
+            prepare_knots(L);
+            curve_cubics_.resize(static_cast<std::size_t>(A) * m);
+            for (int a = 0; a < A; ++a) {
+                build(L, a);
+                std::copy(cubic_.begin(), cubic_.end(), curve_cubics_.begin() + static_cast<std::ptrdiff_t>(a) * m);
+            }
+            curve_frames_ = L;
+        }
         double sum = 0.0;
-        for (int a = 0; a < active(); ++a) {
-            build(L, a);
+        for (int a = 0; a < A; ++a) {
             const int seg = std::min(i, m - 1);
             const double u = i < m ? 0.0 : 1.0, h = static_cast<double>(L[seg + 1] - L[seg]);
-            const Cubic& c = cubic_[seg];
+            const Cubic& c = curve_cubics_[static_cast<std::size_t>(a) * m + seg];
             const Vec2 v = (c.c1 + u * (2.0 * c.c2 + 3.0 * u * c.c3)) / h;
             const Vec2 acc = (2.0 * c.c2 + 6.0 * u * c.c3) / (h * h);
             const double sp = glm::length(v);
@@ -547,39 +566,41 @@ public:
     }
 
 private:
-    void lookup(const std::vector<int>& L, std::vector<double>& D, bool exact) {
+    enum Kind { kExact, kEstimate };
+    void lookup(const std::vector<int>& L, std::vector<double>& D, Kind kind) {
         const int m = static_cast<int>(L.size()) - 1;
         if (still()) {
             D.assign(static_cast<std::size_t>(m), 1.0 / m);
             return;
         }
-        std::uint64_t h = exact ? 1469598103934665603ull : 7809847782465536322ull;  // FNV-1a
+        std::uint64_t h = 1469598103934665603ull + static_cast<std::uint64_t>(kind);  // FNV-1a
         for (int f : L) h = (h ^ static_cast<std::uint32_t>(f)) * 1099511628211ull;
         Memo& slot = memo_[h & (kMemoSlots - 1)];
-        if (slot.hash == h && slot.exact == exact && slot.frames == L) {
+        if (slot.hash == h && slot.kind == kind && slot.frames == L) {
             D = slot.distances;
             return;
         }
-        compute(L, D, exact);
+        compute(L, D, kind);
         slot.hash = h;
-        slot.exact = exact;
+        slot.kind = kind;
         slot.frames = L;
         slot.distances = D;
     }
 
-    void compute(const std::vector<int>& L, std::vector<double>& D, bool exact) {
+    void compute(const std::vector<int>& L, std::vector<double>& D, Kind kind) {
+        if (kind != kExact) {
+            compute_estimate(L, D, 16);
+            return;
+        }
         const int m = static_cast<int>(L.size()) - 1;
         D.assign(static_cast<std::size_t>(m), 0.0);
         prepare_knots(L);
         len_.resize(static_cast<std::size_t>(m));
-        panels_.resize(static_cast<std::size_t>(m));
-        for (int s = 0; s < m; ++s) panels_[s] = std::clamp((L[s + 1] - L[s] + 15) / 16, 1, 8);
         double used = 0.0;
         for (int a = 0; a < active(); ++a) {
             build(L, a);
             double total = 0.0;
-            for (int s = 0; s < m; ++s)
-                total += (len_[s] = exact ? cubic_length(cubic_[s]) : coarse_length(cubic_[s], panels_[s]));
+            for (int s = 0; s < m; ++s) total += (len_[s] = cubic_length(cubic_[s]));
             if (!(total > 1e-12)) continue;  // R_j undefined: points coincide at the chosen frames
             const double w = weight_[a] / total;
             for (int s = 0; s < m; ++s) D[s] += w * len_[s];
@@ -591,6 +612,395 @@ private:
         }
         for (double& d : D) d /= used;
     }
+
+    // estimate(): the same curves as build(), all active joints at once (joint index fastest),
+    // and each segment's length from ceil(h/16) (at most 8) equal 8-point Gauss–Legendre panels.
+    void compute_estimate(const std::vector<int>& L, std::vector<double>& D, int frames_per_panel) {
+        const int m = static_cast<int>(L.size()) - 1, A = active(), W = lanes_;
+        const std::size_t knots = static_cast<std::size_t>(m) + 1, Wz = static_cast<std::size_t>(W);
+        // Catmull-Rom is local: a segment's cubic depends on knots s − 1 … s + 2 only, so
+        // against the placement estimated last (the searches try one or two moved knots at a
+        // time) only the segments near a changed knot are rebuilt and measured. The others
+        // keep their lengths, which are what a full pass would compute from the same knots
+        // with the same operations: the estimate does not depend on the order of the calls.
+        const bool local = type_ == CurveType::CatmullRom && est_frames_.size() == L.size() && m >= 2 &&
+                           est_fpp_ == frames_per_panel;
+        knot_dirty_.assign(knots, 1);
+        if (local)
+            for (std::size_t i = 0; i < knots; ++i) knot_dirty_[i] = L[i] != est_frames_[i];
+        est_frames_ = L;
+        est_fpp_ = frames_per_panel;
+        px_.resize(knots * Wz);
+        py_.resize(knots * Wz);
+        for (int i = 0; i <= m; ++i) {
+            if (!knot_dirty_[i]) continue;
+            std::copy_n(&xs_[static_cast<std::size_t>(L[i]) * Wz], W, &px_[i * Wz]);
+            std::copy_n(&ys_[static_cast<std::size_t>(L[i]) * Wz], W, &py_[i * Wz]);
+        }
+        // Speed polynomial of every (segment, joint), P'(s) = a + b s + q s², in single
+        // precision: segment s holds a_x, a_y, b_x, b_y, q_x, q_y, W values each.
+        coef_.resize(static_cast<std::size_t>(m) * 6 * Wz);
+        auto X = [&](int i) { return &px_[i * Wz]; };
+        auto Y = [&](int i) { return &py_[i * Wz]; };
+        if (type_ == CurveType::NaturalCubic) {
+            prepare_knots(L);
+            mx_.resize(knots * Wz);
+            my_.resize(knots * Wz);
+            std::fill_n(&mx_[0], W, 0.0);
+            std::fill_n(&my_[0], W, 0.0);
+            std::fill_n(&mx_[m * Wz], W, 0.0);
+            std::fill_n(&my_[m * Wz], W, 0.0);
+            if (m >= 2) {
+                rx_.resize(knots * Wz);
+                ry_.resize(knots * Wz);
+                std::fill_n(&rx_[0], W, 0.0);
+                std::fill_n(&ry_[0], W, 0.0);
+                for (int i = 1; i < m; ++i) {
+                    const double iden = 1.0 / denom_[i];
+                    const double ilo = 6.0 * iden / (L[i] - L[i - 1]), iup = 6.0 * iden / (L[i + 1] - L[i]);
+                    const double low = lower_[i] * iden;
+                    const double* __restrict x0 = X(i - 1);
+                    const double* __restrict x1 = X(i);
+                    const double* __restrict x2 = X(i + 1);
+                    const double* __restrict y0 = Y(i - 1);
+                    const double* __restrict y1 = Y(i);
+                    const double* __restrict y2 = Y(i + 1);
+                    double* __restrict rxi = &rx_[i * Wz];
+                    double* __restrict ryi = &ry_[i * Wz];
+                    const double* __restrict rxp = &rx_[(i - 1) * Wz];
+                    const double* __restrict ryp = &ry_[(i - 1) * Wz];
+#if defined(__SSE2__) || defined(_M_X64)
+                    const __m128d vup = _mm_set1_pd(iup), vlo = _mm_set1_pd(ilo), vlow = _mm_set1_pd(low);
+                    for (int a = 0; a < W; a += 2) {
+                        const __m128d p1x = _mm_loadu_pd(x1 + a), p1y = _mm_loadu_pd(y1 + a);
+                        _mm_storeu_pd(rxi + a, _mm_sub_pd(_mm_sub_pd(_mm_mul_pd(_mm_sub_pd(_mm_loadu_pd(x2 + a), p1x), vup),
+                                                                     _mm_mul_pd(_mm_sub_pd(p1x, _mm_loadu_pd(x0 + a)), vlo)),
+                                                          _mm_mul_pd(vlow, _mm_loadu_pd(rxp + a))));
+                        _mm_storeu_pd(ryi + a, _mm_sub_pd(_mm_sub_pd(_mm_mul_pd(_mm_sub_pd(_mm_loadu_pd(y2 + a), p1y), vup),
+                                                                     _mm_mul_pd(_mm_sub_pd(p1y, _mm_loadu_pd(y0 + a)), vlo)),
+                                                          _mm_mul_pd(vlow, _mm_loadu_pd(ryp + a))));
+                    }
+#else
+                    for (int a = 0; a < W; ++a) {
+                        rxi[a] = (x2[a] - x1[a]) * iup - (x1[a] - x0[a]) * ilo - low * rxp[a];
+                        ryi[a] = (y2[a] - y1[a]) * iup - (y1[a] - y0[a]) * ilo - low * ryp[a];
+                    }
+#endif
+                }
+                std::copy_n(&rx_[(m - 1) * Wz], W, &mx_[(m - 1) * Wz]);
+                std::copy_n(&ry_[(m - 1) * Wz], W, &my_[(m - 1) * Wz]);
+                for (int i = m - 2; i >= 1; --i) {
+                    const double cp = cprime_[i];
+                    double* __restrict mxi = &mx_[i * Wz];
+                    double* __restrict myi = &my_[i * Wz];
+                    const double* __restrict mxn = &mx_[(i + 1) * Wz];
+                    const double* __restrict myn = &my_[(i + 1) * Wz];
+                    const double* __restrict rxi = &rx_[i * Wz];
+                    const double* __restrict ryi = &ry_[i * Wz];
+#if defined(__SSE2__) || defined(_M_X64)
+                    const __m128d vcp = _mm_set1_pd(cp);
+                    for (int a = 0; a < W; a += 2) {
+                        _mm_storeu_pd(mxi + a, _mm_sub_pd(_mm_loadu_pd(rxi + a), _mm_mul_pd(vcp, _mm_loadu_pd(mxn + a))));
+                        _mm_storeu_pd(myi + a, _mm_sub_pd(_mm_loadu_pd(ryi + a), _mm_mul_pd(vcp, _mm_loadu_pd(myn + a))));
+                    }
+#else
+                    for (int a = 0; a < W; ++a) {
+                        mxi[a] = rxi[a] - cp * mxn[a];
+                        myi[a] = ryi[a] - cp * myn[a];
+                    }
+#endif
+                }
+            }
+            for (int s = 0; s < m; ++s) {
+                const double h = L[s + 1] - L[s], hh = h * h, hh6 = hh / 6.0, hh2 = 0.5 * hh;
+                const double* __restrict x0 = X(s);
+                const double* __restrict x1 = X(s + 1);
+                const double* __restrict y0 = Y(s);
+                const double* __restrict y1 = Y(s + 1);
+                const double* __restrict m0x = &mx_[s * Wz];
+                const double* __restrict m0y = &my_[s * Wz];
+                const double* __restrict m1x = &mx_[(s + 1) * Wz];
+                const double* __restrict m1y = &my_[(s + 1) * Wz];
+                float* __restrict c = &coef_[s * 6 * Wz];
+#if defined(__SSE2__) || defined(_M_X64)
+                const __m128d v6 = _mm_set1_pd(hh6), vh = _mm_set1_pd(hh), v2 = _mm_set1_pd(hh2), two = _mm_set1_pd(2.0);
+                auto store = [](float* out, __m128d lo, __m128d hi) {  // four doubles → four floats
+                    _mm_storeu_ps(out, _mm_movelh_ps(_mm_cvtpd_ps(lo), _mm_cvtpd_ps(hi)));
+                };
+                for (int a = 0; a < W; a += 4) {
+                    __m128d ax[2], ay[2], bx[2], by[2], qx[2], qy[2];
+                    for (int h2 = 0; h2 < 2; ++h2) {
+                        const int b = a + 2 * h2;
+                        const __m128d u0x = _mm_loadu_pd(m0x + b), u1x = _mm_loadu_pd(m1x + b);
+                        const __m128d u0y = _mm_loadu_pd(m0y + b), u1y = _mm_loadu_pd(m1y + b);
+                        ax[h2] = _mm_sub_pd(_mm_sub_pd(_mm_loadu_pd(x1 + b), _mm_loadu_pd(x0 + b)),
+                                            _mm_mul_pd(v6, _mm_add_pd(_mm_mul_pd(two, u0x), u1x)));
+                        ay[h2] = _mm_sub_pd(_mm_sub_pd(_mm_loadu_pd(y1 + b), _mm_loadu_pd(y0 + b)),
+                                            _mm_mul_pd(v6, _mm_add_pd(_mm_mul_pd(two, u0y), u1y)));
+                        bx[h2] = _mm_mul_pd(vh, u0x);  // 2 c2
+                        by[h2] = _mm_mul_pd(vh, u0y);
+                        qx[h2] = _mm_mul_pd(v2, _mm_sub_pd(u1x, u0x));  // 3 c3
+                        qy[h2] = _mm_mul_pd(v2, _mm_sub_pd(u1y, u0y));
+                    }
+                    store(c + a, ax[0], ax[1]);
+                    store(c + W + a, ay[0], ay[1]);
+                    store(c + 2 * W + a, bx[0], bx[1]);
+                    store(c + 3 * W + a, by[0], by[1]);
+                    store(c + 4 * W + a, qx[0], qx[1]);
+                    store(c + 5 * W + a, qy[0], qy[1]);
+                }
+#else
+                for (int a = 0; a < W; ++a) {
+                    c[a] = static_cast<float>((x1[a] - x0[a]) - hh6 * (2.0 * m0x[a] + m1x[a]));
+                    c[W + a] = static_cast<float>((y1[a] - y0[a]) - hh6 * (2.0 * m0y[a] + m1y[a]));
+                    c[2 * W + a] = static_cast<float>(hh * m0x[a]);                // 2 c2
+                    c[3 * W + a] = static_cast<float>(hh * m0y[a]);
+                    c[4 * W + a] = static_cast<float>(hh2 * (m1x[a] - m0x[a]));    // 3 c3
+                    c[5 * W + a] = static_cast<float>(hh2 * (m1y[a] - m0y[a]));
+                }
+#endif
+            }
+        } else {  // centripetal Catmull-Rom, as build(), recomputing only what L changed
+            estimate_catmull_rom(L, X, Y);
+        }
+        // Lengths: equal 8-point panels, all joints of a segment per node, in single precision
+        // (the speeds' rounding, ~1e-7 relative, is far below the estimate's own error).
+        seglen_.resize(static_cast<std::size_t>(m) * Wz);
+        for (int s = 0; s < m; ++s) {
+            if (type_ == CurveType::CatmullRom && !seg_dirty_[s]) continue;  // as computed before
+            const NodeTable& nt =
+                node_table(std::clamp((L[s + 1] - L[s] + frames_per_panel - 1) / frames_per_panel, 1, kMaxPanels));
+            lengths(&coef_[s * 6 * Wz], nt.t.data(), nt.w.data(), static_cast<int>(nt.t.size()), &seglen_[s * Wz], W);
+        }
+        D.assign(static_cast<std::size_t>(m), 0.0);
+        total_.assign(Wz, 0.0);
+        for (int s = 0; s < m; ++s)
+            for (int a = 0; a < W; ++a) total_[a] += seglen_[s * Wz + a];
+        double used = 0.0;
+        for (int a = 0; a < A; ++a) {
+            if (!(total_[a] > 1e-12)) {  // R_j undefined: points coincide at the chosen frames
+                total_[a] = 0.0;
+                continue;
+            }
+            total_[a] = weight_[a] / total_[a];
+            used += weight_[a];
+        }
+        for (int a = A; a < W; ++a) total_[a] = 0.0;
+        for (int s = 0; s < m; ++s) {
+            double d = 0.0;
+            for (int a = 0; a < A; ++a) d += total_[a] * seglen_[s * Wz + a];
+            D[s] = d;
+        }
+        if (!(used > 0.0)) {
+            std::fill(D.begin(), D.end(), 1.0 / m);
+            return;
+        }
+        for (double& d : D) d /= used;
+    }
+
+    // The Catmull-Rom part of compute_estimate for the knots flagged in knot_dirty_: chord
+    // lengths and slopes of the segments touching a changed knot, tangents of the knots
+    // within one of one (the end tangents also look two knots in), and the speed polynomial
+    // of every segment whose inputs changed (seg_dirty_, which the length loop follows).
+    template <class XF, class YF>
+    void estimate_catmull_rom(const std::vector<int>& L, XF X, YF Y) {
+        const int m = static_cast<int>(L.size()) - 1, W = lanes_;
+        const std::size_t knots = static_cast<std::size_t>(m) + 1, Wz = static_cast<std::size_t>(W);
+        const auto dirty = [&](int i) { return i >= 0 && i <= m && knot_dirty_[i]; };
+        edu_.resize(static_cast<std::size_t>(m) * Wz);
+        sx_.resize(static_cast<std::size_t>(m) * Wz);
+        sy_.resize(static_cast<std::size_t>(m) * Wz);
+        tx_.resize(knots * Wz);
+        ty_.resize(knots * Wz);
+        chord_dirty_.assign(static_cast<std::size_t>(m), 0);
+        tangent_dirty_.assign(knots, 0);
+        seg_dirty_.assign(static_cast<std::size_t>(m), 0);
+        for (int s = 0; s < m; ++s) chord_dirty_[s] = dirty(s) || dirty(s + 1);
+        for (int i = 1; i < m; ++i) tangent_dirty_[i] = chord_dirty_[i - 1] || chord_dirty_[i];
+        if (m == 1) {
+            tangent_dirty_[0] = tangent_dirty_[1] = chord_dirty_[0];
+        } else {
+            tangent_dirty_[0] = chord_dirty_[0] || tangent_dirty_[1];
+            tangent_dirty_[m] = chord_dirty_[m - 1] || tangent_dirty_[m - 1];
+        }
+        for (int s = 0; s < m; ++s) seg_dirty_[s] = chord_dirty_[s] || tangent_dirty_[s] || tangent_dirty_[s + 1];
+
+        for (int s = 0; s < m; ++s) {
+            if (!chord_dirty_[s]) continue;
+            for (int a = 0; a < W; ++a) {
+                const std::size_t k = s * Wz + a;
+                const double cx = X(s + 1)[a] - X(s)[a], cy = Y(s + 1)[a] - Y(s)[a];
+                edu_[k] = std::sqrt(std::sqrt(cx * cx + cy * cy));
+                sx_[k] = edu_[k] > 0.0 ? cx / edu_[k] : 0.0;
+                sy_[k] = edu_[k] > 0.0 ? cy / edu_[k] : 0.0;
+            }
+        }
+        if (m == 1) {
+            if (tangent_dirty_[0])
+                for (int a = 0; a < W; ++a) {
+                    tx_[a] = tx_[Wz + a] = sx_[a];
+                    ty_[a] = ty_[Wz + a] = sy_[a];
+                }
+        } else {
+            for (int i = 1; i < m; ++i) {
+                if (!tangent_dirty_[i]) continue;
+                for (int a = 0; a < W; ++a) {
+                    const std::size_t k = i * Wz + a;
+                    const double d0 = edu_[k - Wz], d1 = edu_[k], sum = d0 + d1;
+                    tx_[k] = sum > 0.0 ? (d1 * sx_[k - Wz] + d0 * sx_[k]) / sum : 0.0;
+                    ty_[k] = sum > 0.0 ? (d1 * sy_[k - Wz] + d0 * sy_[k]) / sum : 0.0;
+                }
+            }
+            if (tangent_dirty_[0])
+                for (int a = 0; a < W; ++a) {
+                    tx_[a] = 1.5 * sx_[a] - 0.5 * tx_[Wz + a];
+                    ty_[a] = 1.5 * sy_[a] - 0.5 * ty_[Wz + a];
+                }
+            if (tangent_dirty_[m])
+                for (int a = 0; a < W; ++a) {
+                    const std::size_t e = m * Wz + a, l = (m - 1) * Wz + a;
+                    tx_[e] = 1.5 * sx_[l] - 0.5 * tx_[l];
+                    ty_[e] = 1.5 * sy_[l] - 0.5 * ty_[l];
+                }
+        }
+        for (int s = 0; s < m; ++s) {
+            if (!seg_dirty_[s]) continue;
+            float* c = &coef_[s * 6 * Wz];
+            for (int a = 0; a < W; ++a) {
+                const std::size_t k = s * Wz + a;
+                const double t0x = edu_[k] * tx_[k], t0y = edu_[k] * ty_[k];
+                const double t1x = edu_[k] * tx_[k + Wz], t1y = edu_[k] * ty_[k + Wz];
+                const double dx = X(s + 1)[a] - X(s)[a], dy = Y(s + 1)[a] - Y(s)[a];
+                // c1 = t0, c2 = 3Δ − 2t0 − t1, c3 = −2Δ + t0 + t1
+                c[a] = static_cast<float>(t0x);
+                c[W + a] = static_cast<float>(t0y);
+                c[2 * W + a] = static_cast<float>(2.0 * (3.0 * dx - 2.0 * t0x - t1x));
+                c[3 * W + a] = static_cast<float>(2.0 * (3.0 * dy - 2.0 * t0y - t1y));
+                c[4 * W + a] = static_cast<float>(3.0 * (-2.0 * dx + t0x + t1x));
+                c[5 * W + a] = static_cast<float>(3.0 * (-2.0 * dy + t0y + t1y));
+            }
+        }
+    }
+
+    // Nodes and weights on [0, 1] of `panels` equal 8-point Gauss–Legendre panels.
+    static constexpr int kMaxPanels = 8;
+    struct NodeTable {
+        std::vector<float> t, w;
+    };
+    static const NodeTable& node_table(int panels) {
+        static const std::vector<NodeTable> tables = [] {
+            std::vector<NodeTable> v(kMaxPanels + 1);
+            const GaussRule& g = gauss_rules()[8];
+            for (int P = 1; P <= kMaxPanels; ++P)
+                for (int p = 0; p < P; ++p)
+                    for (int j = 0; j < 8; ++j) {
+                        v[P].t.push_back(static_cast<float>((p + 0.5 * (1.0 + g.x[j])) / P));
+                        v[P].w.push_back(static_cast<float>(0.5 * g.w[j] / P));
+                    }
+            return v;
+        }();
+        return tables[panels];
+    }
+
+    // out[a] = Σ_k w_k · |a_a + b_a t_k + q_a t_k²| for the W joints of one segment (W a
+    // multiple of 4; c holds a_x, a_y, b_x, b_y, q_x, q_y, W values each).
+    static void lengths(const float* c, const float* t, const float* w, int nodes, float* out, int W) {
+#ifdef MONACA_PARTITION_AVX
+        static const bool avx = __builtin_cpu_supports("avx");
+        if (avx) {
+            lengths_avx(c, t, w, nodes, out, W);
+            return;
+        }
+#endif
+        const float *ax = c, *ay = c + W, *bx = c + 2 * W, *by = c + 3 * W, *qx = c + 4 * W, *qy = c + 5 * W;
+#if defined(__SSE2__) || defined(_M_X64)
+        for (int a = 0; a < W; a += 4) {
+            const __m128 Ax = _mm_loadu_ps(ax + a), Ay = _mm_loadu_ps(ay + a), Bx = _mm_loadu_ps(bx + a),
+                         By = _mm_loadu_ps(by + a), Qx = _mm_loadu_ps(qx + a), Qy = _mm_loadu_ps(qy + a);
+            __m128 acc0 = _mm_setzero_ps(), acc1 = _mm_setzero_ps();
+            int k = 0;
+            for (; k + 1 < nodes; k += 2) {
+                const __m128 t0 = _mm_set1_ps(t[k]), t1 = _mm_set1_ps(t[k + 1]);
+                const __m128 x0 = _mm_add_ps(Ax, _mm_mul_ps(t0, _mm_add_ps(Bx, _mm_mul_ps(t0, Qx))));
+                const __m128 y0 = _mm_add_ps(Ay, _mm_mul_ps(t0, _mm_add_ps(By, _mm_mul_ps(t0, Qy))));
+                const __m128 x1 = _mm_add_ps(Ax, _mm_mul_ps(t1, _mm_add_ps(Bx, _mm_mul_ps(t1, Qx))));
+                const __m128 y1 = _mm_add_ps(Ay, _mm_mul_ps(t1, _mm_add_ps(By, _mm_mul_ps(t1, Qy))));
+                acc0 = _mm_add_ps(acc0, _mm_mul_ps(_mm_set1_ps(w[k]), _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(x0, x0), _mm_mul_ps(y0, y0)))));
+                acc1 = _mm_add_ps(acc1, _mm_mul_ps(_mm_set1_ps(w[k + 1]), _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(x1, x1), _mm_mul_ps(y1, y1)))));
+            }
+            for (; k < nodes; ++k) {
+                const __m128 t0 = _mm_set1_ps(t[k]);
+                const __m128 x0 = _mm_add_ps(Ax, _mm_mul_ps(t0, _mm_add_ps(Bx, _mm_mul_ps(t0, Qx))));
+                const __m128 y0 = _mm_add_ps(Ay, _mm_mul_ps(t0, _mm_add_ps(By, _mm_mul_ps(t0, Qy))));
+                acc0 = _mm_add_ps(acc0, _mm_mul_ps(_mm_set1_ps(w[k]), _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(x0, x0), _mm_mul_ps(y0, y0)))));
+            }
+            _mm_storeu_ps(out + a, _mm_add_ps(acc0, acc1));
+        }
+#else
+        for (int a = 0; a < W; ++a) {
+            float sum = 0.0f;
+            for (int k = 0; k < nodes; ++k) {
+                const float vx = ax[a] + t[k] * (bx[a] + t[k] * qx[a]), vy = ay[a] + t[k] * (by[a] + t[k] * qy[a]);
+                sum += w[k] * std::sqrt(vx * vx + vy * vy);
+            }
+            out[a] = sum;
+        }
+#endif
+    }
+
+#ifdef MONACA_PARTITION_AVX
+    // lengths() eight joints at a time: the same operations lane by lane (no fused multiply-
+    // add), so the values are those of the SSE path to the last bit.
+    __attribute__((target("avx"))) static void lengths_avx(const float* c, const float* t, const float* w, int nodes,
+                                                          float* out, int W) {
+        const float *ax = c, *ay = c + W, *bx = c + 2 * W, *by = c + 3 * W, *qx = c + 4 * W, *qy = c + 5 * W;
+        int a = 0;
+        for (; a + 8 <= W; a += 8) {
+            const __m256 Ax = _mm256_loadu_ps(ax + a), Ay = _mm256_loadu_ps(ay + a), Bx = _mm256_loadu_ps(bx + a),
+                         By = _mm256_loadu_ps(by + a), Qx = _mm256_loadu_ps(qx + a), Qy = _mm256_loadu_ps(qy + a);
+            __m256 acc0 = _mm256_setzero_ps(), acc1 = _mm256_setzero_ps();
+            int k = 0;
+            for (; k + 1 < nodes; k += 2) {
+                const __m256 t0 = _mm256_set1_ps(t[k]), t1 = _mm256_set1_ps(t[k + 1]);
+                const __m256 x0 = _mm256_add_ps(Ax, _mm256_mul_ps(t0, _mm256_add_ps(Bx, _mm256_mul_ps(t0, Qx))));
+                const __m256 y0 = _mm256_add_ps(Ay, _mm256_mul_ps(t0, _mm256_add_ps(By, _mm256_mul_ps(t0, Qy))));
+                const __m256 x1 = _mm256_add_ps(Ax, _mm256_mul_ps(t1, _mm256_add_ps(Bx, _mm256_mul_ps(t1, Qx))));
+                const __m256 y1 = _mm256_add_ps(Ay, _mm256_mul_ps(t1, _mm256_add_ps(By, _mm256_mul_ps(t1, Qy))));
+                acc0 = _mm256_add_ps(acc0, _mm256_mul_ps(_mm256_set1_ps(w[k]), _mm256_sqrt_ps(_mm256_add_ps(_mm256_mul_ps(x0, x0), _mm256_mul_ps(y0, y0)))));
+                acc1 = _mm256_add_ps(acc1, _mm256_mul_ps(_mm256_set1_ps(w[k + 1]), _mm256_sqrt_ps(_mm256_add_ps(_mm256_mul_ps(x1, x1), _mm256_mul_ps(y1, y1)))));
+            }
+            for (; k < nodes; ++k) {
+                const __m256 t0 = _mm256_set1_ps(t[k]);
+                const __m256 x0 = _mm256_add_ps(Ax, _mm256_mul_ps(t0, _mm256_add_ps(Bx, _mm256_mul_ps(t0, Qx))));
+                const __m256 y0 = _mm256_add_ps(Ay, _mm256_mul_ps(t0, _mm256_add_ps(By, _mm256_mul_ps(t0, Qy))));
+                acc0 = _mm256_add_ps(acc0, _mm256_mul_ps(_mm256_set1_ps(w[k]), _mm256_sqrt_ps(_mm256_add_ps(_mm256_mul_ps(x0, x0), _mm256_mul_ps(y0, y0)))));
+            }
+            _mm256_storeu_ps(out + a, _mm256_add_ps(acc0, acc1));
+        }
+        if (a < W) {  // four lanes left (W is a multiple of 4)
+            const __m128 Ax = _mm_loadu_ps(ax + a), Ay = _mm_loadu_ps(ay + a), Bx = _mm_loadu_ps(bx + a),
+                         By = _mm_loadu_ps(by + a), Qx = _mm_loadu_ps(qx + a), Qy = _mm_loadu_ps(qy + a);
+            __m128 acc0 = _mm_setzero_ps(), acc1 = _mm_setzero_ps();
+            int k = 0;
+            for (; k + 1 < nodes; k += 2) {
+                const __m128 t0 = _mm_set1_ps(t[k]), t1 = _mm_set1_ps(t[k + 1]);
+                const __m128 x0 = _mm_add_ps(Ax, _mm_mul_ps(t0, _mm_add_ps(Bx, _mm_mul_ps(t0, Qx))));
+                const __m128 y0 = _mm_add_ps(Ay, _mm_mul_ps(t0, _mm_add_ps(By, _mm_mul_ps(t0, Qy))));
+                const __m128 x1 = _mm_add_ps(Ax, _mm_mul_ps(t1, _mm_add_ps(Bx, _mm_mul_ps(t1, Qx))));
+                const __m128 y1 = _mm_add_ps(Ay, _mm_mul_ps(t1, _mm_add_ps(By, _mm_mul_ps(t1, Qy))));
+                acc0 = _mm_add_ps(acc0, _mm_mul_ps(_mm_set1_ps(w[k]), _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(x0, x0), _mm_mul_ps(y0, y0)))));
+                acc1 = _mm_add_ps(acc1, _mm_mul_ps(_mm_set1_ps(w[k + 1]), _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(x1, x1), _mm_mul_ps(y1, y1)))));
+            }
+            for (; k < nodes; ++k) {
+                const __m128 t0 = _mm_set1_ps(t[k]);
+                const __m128 x0 = _mm_add_ps(Ax, _mm_mul_ps(t0, _mm_add_ps(Bx, _mm_mul_ps(t0, Qx))));
+                const __m128 y0 = _mm_add_ps(Ay, _mm_mul_ps(t0, _mm_add_ps(By, _mm_mul_ps(t0, Qy))));
+                acc0 = _mm_add_ps(acc0, _mm_mul_ps(_mm_set1_ps(w[k]), _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(x0, x0), _mm_mul_ps(y0, y0)))));
+            }
+            _mm_storeu_ps(out + a, _mm_add_ps(acc0, acc1));
+        }
+    }
+#endif
 
     void prepare_knots(const std::vector<int>& L) {
         const int m = static_cast<int>(L.size()) - 1;
@@ -673,7 +1083,7 @@ private:
     // Remembered placements (direct-mapped by hash).
     struct Memo {
         std::uint64_t hash = 0;
-        bool exact = true;
+        Kind kind = kExact;
         std::vector<int> frames;
         std::vector<double> distances;
     };
@@ -682,7 +1092,19 @@ private:
     // Work buffers (reused: no allocation in the inner loops once sized).
     std::vector<Cubic> cubic_;
     std::vector<double> len_, cprime_, denom_, lower_, du_;
-    std::vector<int> panels_;
+    // estimate(): frame-major positions and its work arrays (index knot or segment × lanes_).
+    int lanes_ = 0;
+    std::vector<double> xs_, ys_, px_, py_, rx_, ry_, mx_, my_, tx_, ty_, sx_, sy_;
+    std::vector<float> coef_, seglen_;
+    // estimate()'s Catmull-Rom cache: the placement last estimated and what changed since.
+    std::vector<int> est_frames_;
+    int est_fpp_ = 0;
+    std::vector<double> edu_;
+    std::vector<char> knot_dirty_, chord_dirty_, tangent_dirty_, seg_dirty_;
+    std::vector<double> total_;
+    // curvature(): the cubics of the last placement asked about.
+    std::vector<int> curve_frames_;
+    std::vector<Cubic> curve_cubics_;
     std::vector<Vec2> M_, rprime_, slope_, tangent_;
 };
 
@@ -980,45 +1402,50 @@ private:
     //
     // V(L) = Σ of C2 violations (the amounts by which D increases toward a key; C2 implies
     // C1, so V = 0 ⇔ both hold). All moves shift chosen frames by one frame; keys never move.
-    // The searches below compare the estimate of D (Measure::estimate); the verdict (phase 3,
-    // and every reported D, c1, c2) is on D itself.
+    // Phases 1 and 2 compare the estimate of D (Measure::estimate); the verdict (phase 3, and
+    // every reported D, c1, c2) is on D itself.
     //
-    // Phase 1, descent. For each violated pair, three moves: push their shared boundary
-    // toward the key (neighbours pushed along when adjacent), or shift the block of chosen
-    // frames between the pair and the maximum segment by one frame — toward the maximum (one
-    // frame passes from the maximum segment to the smaller of the pair) or away from it (one
-    // frame passes from the larger of the pair to the maximum). These are "moving segment
-    // boundaries from farther segments toward the maximum segment" and the moves "shifting
-    // several boundaries at once" that the dense cases need. When none of them lowers V,
-    // every chosen frame's ±1 push and the block shifts from each frame to the maximum
-    // segment or to its key are tried. The move that lowers V most is taken; the descent
-    // stops when none lowers it, after at most N·(n + 1) moves, and (a bound on the work of
-    // the dense counts, decision) when n + 1 consecutive moves have not brought V down by a
-    // tenth: a crawl that long ends in phase 2 anyway.
+    // Phase 1, descent. For each violated pair, three moves: push their shared
+    // boundary toward the key (neighbours pushed along when adjacent), or shift the block of
+    // chosen frames between the pair and the maximum segment by one frame — toward the
+    // maximum (one frame passes from the maximum segment to the smaller of the pair) or
+    // away from it (one frame passes from the larger of the pair to the maximum). These are
+    // "moving segment boundaries from farther segments toward the maximum segment" and the
+    // moves "shifting several boundaries at once" that the dense cases need. When none of
+    // them lowers V, every chosen frame's ±1 push and the block shifts from each frame to
+    // the maximum segment or to its key are tried. The move that lowers V most is taken;
+    // the descent stops when none lowers it, and after at most N·(n + 1) moves.
     //
-    // Phase 2, constructive fallback when phase 1 stops above 0: a dynamic program over whole
-    // frames places the chosen frames so that a surrogate of D is unimodal at the segment of
-    // k_h with a margin ρ between neighbours (each segment at least ρ times the next one
-    // toward its key), exactly for the surrogate. The surrogate of a segment [u, v] is the
-    // weighted chord Σ_j (W_j/P_j)·|C_j(v) − C_j(u)| (P_j joint j's raw path: dense curves
-    // hug their chords, so this is within a few per cent of D there) times a per-frame
-    // correction, 1 at first. Per side and per (frame, count) the program keeps the smallest
-    // possible last segment, the only state a monotone sequence needs; among the placements
-    // it allows, the one with the smallest maximum segment (the gentlest tsume). The largest
-    // margin of 10%, 5%, 2%, 0 that the surrogate allows is used, with segments of at least
-    // two frames first (one-frame segments carry the capture's frame-to-frame noise). Phase 1
-    // then repairs that placement on D (at most 2(n + 1) moves); if V is still above 0, the
-    // correction of every frame of each segment is multiplied by that segment's D / surrogate
-    // and the program runs again (at most 6 rounds): a fixed-point iteration that makes the
-    // surrogate agree with the curves. Segments are at most max(16, 4N/(n + 1)) frames long
-    // in the program (then any length), which keeps it O(n·N·that) per round.
+    // Phase 2, constructive fallback when phase 1 stops above 0; the placement of least V is
+    // kept (`fallback` is set when it is not phase 1's).
+    //   2a. A dynamic program places the frames so that an additive surrogate of D (per-step
+    //       density, initially the weighted raw path of each frame step) is unimodal at the
+    //       segment of k_h, exactly for the surrogate: per side and per (frame, count) it
+    //       keeps the smallest possible last segment, the only state a monotone sequence
+    //       needs; among the placements it allows, the one with the smallest maximum segment
+    //       (the gentlest tsume). Segments of at least 3, then 2 frames and a 5% margin are
+    //       tried first (one- and two-frame segments carry the capture's frame-to-frame noise,
+    //       which no surrogate predicts). Phase 1 then runs from that placement; if V is still
+    //       above 0, the surrogate density of every segment is rescaled to that segment's D
+    //       and the program runs again (at most 6 rounds): a fixed-point iteration that makes
+    //       the surrogate agree with the curves. Segments of any length when (n + 1)·N² is at
+    //       most 4e6, else at most max(16, 4N/(n + 1)) frames (O(n·N·that) per round).
+    //   2b. The same program and rounds on a pairwise surrogate: the weighted chord of the
+    //       segment, Σ_j (W_j/P_j)·|C_j(v) − C_j(u)| (P_j joint j's raw path; dense curves hug
+    //       their chords, so this is within a few per cent of D there, where the raw path of
+    //       2a overstates the frame-to-frame noise) times a per-frame correction; margins of
+    //       10%, 5%, 2%, 0, segments of at least two frames first.
+    //   2c. A program over the best placement's own neighbourhood: every knot within ±2
+    //       frames, the D of each segment modelled from measured single-knot moves (see
+    //       local_program), the closest placement (Σ|ΔL|) that the model makes unimodal.
     //
-    // Phase 3, verdict: when the estimate's V is 0 but D's is not (a tie within the estimate's
-    // accuracy), or both are within 1e-6 of 0, phase 1 runs on D itself for at most n + 1 moves.
+    // Phase 3, verdict on D: when the estimate accepted a placement that D does not (a tie
+    // within the estimate's accuracy), phases 1 and 2 run again from the greedy placement on
+    // D itself; their result replaces the estimate's when it meets C1/C2.
     //
     // Outcome: C1 and C2 hold, or the result says why not: NoFreedom when n = N − 1 (every
-    // frame chosen, nothing can move), NotFound otherwise (no placement found: C1/C2 may be
-    // unsatisfiable for the motion, see partition.hpp).
+    // frame chosen, nothing can move), NotFound otherwise (no placement found; see
+    // Infeasibility in partition.hpp for the shared clips' cases).
     InbetweenResult final_pass() {
         const int n = static_cast<int>(L_.size()) - 2;
         const std::vector<int> greedy = L_;
@@ -1045,74 +1472,195 @@ private:
         return r;
     }
 
-    // Phases 1 and 2 on the estimate (on_d = false) or on D, from L; returns V at the end.
-    double repair(std::vector<int>& L_in, bool on_d, int* moves_out, bool* fallback_out) {
-        std::vector<int>& L_ = L_in;  // the phases below read as on the arrangement itself
-        const int n = static_cast<int>(L_.size()) - 2;
+    // Phases 1 and 2 on the estimate (on_d = false) or on D, from `L` (replaced by the best
+    // placement found); returns its V.
+    double repair(std::vector<int>& L, bool on_d, int* moves_out, bool* fallback_out) {
+        const int n = static_cast<int>(L.size()) - 2;
         const long bound = static_cast<long>(N_) * (n + 1);
         int moves = 0;
-        double v = descend(L_, bound, &moves, on_d);
+        double v = descend(L, bound, &moves, on_d);
         bool fallback = false;
         if (v > 0.0 && n < N_ - 1) {
-            std::vector<int> best = L_;
+            std::vector<int> best = L;
             double best_v = v;
             int best_moves = moves;
+            auto consider = [&](std::vector<int>& built) {  // repair a built placement, keep the best
+                int mv = 0;
+                const double vv = descend(built, bound, &mv, on_d);
+                if (vv < best_v) {
+                    best_v = vv;
+                    best = built;
+                    best_moves = moves + mv;
+                    fallback = true;
+                }
+                return vv;
+            };
             // Phase 2a: the raw-path density (additive) surrogate.
             const std::vector<double> F = m_.cumulative_path();
             std::vector<double> density(static_cast<std::size_t>(N_) + 1, 0.0);
             for (int k = 1; k <= N_; ++k) density[k] = std::max(F[k] - F[k - 1], 1e-12);
             const std::pair<int, double> density_options[] = {{3, 1.05}, {3, 1.0}, {2, 1.05},
                                                               {2, 1.0},  {1, 1.05}, {1, 1.0}};
+            std::vector<int> built;
             for (int round = 0; round < 6 && best_v > 0.0; ++round) {
-                std::vector<int> L;
-                bool built = false;
+                bool ok = false;
                 for (const auto& [min_len, rho] : density_options)
-                    if (!built && min_len * (n + 1) <= N_) built = construct_density(density, rho, min_len, n, L);
-                if (!built) break;
-                int mv = 0;
-                const double vv = descend(L, bound, &mv, on_d);
-                if (vv < best_v) {
-                    best_v = vv;
-                    best = L;
-                    best_moves = moves + mv;
-                    fallback = true;
-                }
-                if (vv <= 0.0) break;
-                measure(L, on_d);  // rescale the surrogate to this placement's D
-                for (int s = 0; s + 1 < static_cast<int>(L.size()); ++s) {
+                    if (!ok && min_len * (n + 1) <= N_) ok = construct_density(density, rho, min_len, n, built);
+                if (!ok || consider(built) <= 0.0) break;
+                measure(built, on_d);  // rescale the surrogate to this placement's D
+                for (int s = 0; s + 1 < static_cast<int>(built.size()); ++s) {
                     double f = 0.0;
-                    for (int k = L[s] + 1; k <= L[s + 1]; ++k) f += density[k];
+                    for (int k = built[s] + 1; k <= built[s + 1]; ++k) f += density[k];
                     const double scale = std::max(D_[s], 1e-12) / f;
-                    for (int k = L[s] + 1; k <= L[s + 1]; ++k) density[k] *= scale;
+                    for (int k = built[s] + 1; k <= built[s + 1]; ++k) density[k] *= scale;
                 }
             }
             // Phase 2b: the chord surrogate.
             std::vector<double> correction(static_cast<std::size_t>(N_) + 1, 1.0);
             for (int round = 0; round < 6 && best_v > 0.0; ++round) {
-                std::vector<int> L;
-                if (!construct_chord(correction, n, L)) break;
-                int mv = 0;
-                const double vv = descend(L, bound, &mv, on_d);
-                if (vv < best_v) {
-                    best_v = vv;
-                    best = L;
-                    best_moves = moves + mv;
-                    fallback = true;
-                }
-                if (vv <= 0.0) break;
-                measure(L, on_d);
-                for (int s = 0; s + 1 < static_cast<int>(L.size()); ++s) {
-                    const double c = surrogate(correction, L[s], L[s + 1]);
+                if (!construct_chord(correction, n, built) || consider(built) <= 0.0) break;
+                measure(built, on_d);
+                for (int s = 0; s + 1 < static_cast<int>(built.size()); ++s) {
+                    const double c = surrogate(correction, built[s], built[s + 1]);
                     const double scale = c > 0.0 ? std::max(D_[s], 1e-12) / c : 1.0;
-                    for (int k = L[s] + 1; k <= L[s + 1]; ++k) correction[k] *= scale;
+                    for (int k = built[s] + 1; k <= built[s + 1]; ++k) correction[k] *= scale;
                 }
             }
-            L_ = best;
+            // Phase 2c: the linearized program around the best placement.
+            if (best_v > 0.0) {
+                int mv = 0;
+                const double vv = local_program(best, best_v, &mv, on_d);
+                if (vv < best_v) {
+                    best_v = vv;
+                    best_moves += mv;
+                    fallback = true;
+                }
+            }
+            L = best;
             moves = best_moves;
             v = best_v;
         }
         *moves_out = moves;
         *fallback_out = fallback;
+        return v;
+    }
+
+    // Phase 2c (see final_pass): every inner knot may move by up to kReach frames. Segment s's
+    // D is modelled as its D now plus the changes measured when each of the four knots around
+    // it (s − 1 … s + 2: the spline couples them) moves alone, one measurement per knot and
+    // offset; farther knots mostly rescale D, which leaves the comparison of neighbours as it
+    // is. A dynamic program over the offsets of four consecutive knots finds the placement
+    // closest to the current one (Σ|ΔL|) whose modelled D is unimodal at the segment of k_h
+    // with margin ρ. Measured, it replaces the current placement when V falls; repeated from
+    // there (at most 8 rounds), with margins 1%, 0.3%, 0.
+    static constexpr int kReach = 2;
+    double local_program(std::vector<int>& L, double v, int* moves, bool on_d) {
+        constexpr int R = kReach, O = 2 * R + 1, S = O * O * O * O;
+        const int last = static_cast<int>(L.size()) - 1, m = last;  // m segments
+        const double inf = std::numeric_limits<double>::infinity();
+        // effect[(j·O + d)·m + s]: the change of D_s when knot j moves by d alone.
+        std::vector<double> effect(static_cast<std::size_t>(last + 1) * O * m);
+        std::vector<char> can(static_cast<std::size_t>(last + 1) * O);
+        std::vector<int> trial;
+        std::vector<double> val, next_val;
+        std::vector<signed char> par;  // par[layer·S + state]: offset of the knot dropped
+        auto enc = [](int a, int b, int c, int d) { return (((a + R) * O + (b + R)) * O + (c + R)) * O + (d + R); };
+        auto digit = [](int st, int k) {  // k = 0: oldest knot of the state … 3: newest
+            for (int t = 3; t > k; --t) st /= O;
+            return st % O - R;
+        };
+        for (int round = 0; round < 8 && v > 0.0; ++round) {
+            measure(L, on_d);
+            const std::vector<double> D0 = D_;
+            const int sh = segment_of(L, kh_);
+            std::fill(can.begin(), can.end(), 0);
+            std::fill(effect.begin(), effect.end(), 0.0);
+            for (int i = 0; i <= last; ++i) can[static_cast<std::size_t>(i) * O + R] = 1;
+            for (int i = 1; i < last; ++i)
+                for (int d = -R; d <= R; ++d) {
+                    const int to = L[i] + d;
+                    if (d == 0 || to <= L[i - 1] || to >= L[i + 1]) continue;
+                    if ((i == sh && !(to < kh_)) || (i == sh + 1 && !(to >= kh_))) continue;  // k_h stays
+                    trial = L;
+                    trial[i] = to;
+                    measure(trial, on_d);
+                    can[static_cast<std::size_t>(i) * O + (d + R)] = 1;
+                    double* e = &effect[(static_cast<std::size_t>(i) * O + (d + R)) * m];
+                    for (int t = 0; t < m; ++t) e[t] = D_[t] - D0[t];
+                }
+            auto eff = [&](int j, int d, int s) {
+                return (j < 0 || j > last) ? 0.0 : effect[(static_cast<std::size_t>(j) * O + (d + R)) * m + s];
+            };
+            // Modelled D of segment s with knots s−1 … s+2 at offsets a … d.
+            auto cost = [&](int s, int a, int b, int c, int d) {
+                return D0[s] + eff(s - 1, a, s) + eff(s, b, s) + eff(s + 1, c, s) + eff(s + 2, d, s);
+            };
+            auto allowed = [&](int j, int d) {
+                return (j < 0 || j > last) ? d == 0 : can[static_cast<std::size_t>(j) * O + (d + R)] != 0;
+            };
+            bool improved = false;
+            for (double rho : {1.01, 1.003, 1.0}) {
+                // Layer j holds the states after placing knot j: offsets of knots j−3 … j
+                // (knots outside 0..last are virtual, offset 0). Placing knot j = i + 1 checks
+                // the pair of segments i−2, i−1, whose four knots each are then all known.
+                val.assign(S, inf);
+                par.assign(static_cast<std::size_t>(last + 2) * S, 0);
+                val[enc(0, 0, 0, 0)] = 0.0;
+                for (int i = 0; i <= last; ++i) {
+                    const int j = i + 1;
+                    next_val.assign(S, inf);
+                    for (int st = 0; st < S; ++st) {
+                        if (val[st] == inf) continue;
+                        const int a = digit(st, 0), b = digit(st, 1), c = digit(st, 2), e = digit(st, 3);
+                        for (int d = -R; d <= R; ++d) {
+                            if (!allowed(j, d)) continue;
+                            if (j <= last && !(L[j] + d > L[i] + e)) continue;
+                            if (i >= 2) {
+                                const double prev = cost(i - 2, a, b, c, e), next = cost(i - 1, b, c, e, d);
+                                if (!((i - 1) <= sh ? next >= rho * prev : prev >= rho * next)) continue;
+                            }
+                            const int ns = enc(b, c, e, d);
+                            const double nv = val[st] + std::abs(d);
+                            if (nv < next_val[ns]) {
+                                next_val[ns] = nv;
+                                par[static_cast<std::size_t>(j) * S + ns] = static_cast<signed char>(a);
+                            }
+                        }
+                    }
+                    val.swap(next_val);
+                }
+                // Layer last + 1: knots last (the key) and last + 1 (virtual) at offset 0.
+                double best_val = inf;
+                int best_st = -1;
+                for (int x = -R; x <= R; ++x)
+                    for (int y = -R; y <= R; ++y) {
+                        const int st = enc(x, y, 0, 0);
+                        if (val[st] < best_val) {
+                            best_val = val[st];
+                            best_st = st;
+                        }
+                    }
+                if (best_st < 0 || best_val == 0.0) continue;  // none, or the current placement
+                trial = L;
+                for (int j = last + 1, st = best_st; j >= 1; --j) {
+                    if (j <= last) trial[j] = L[j] + digit(st, 3);
+                    st = enc(par[static_cast<std::size_t>(j) * S + st], digit(st, 0), digit(st, 1), digit(st, 2));
+                }
+                bool increasing = true;
+                for (int i = 1; i <= last; ++i) increasing = increasing && trial[i] > trial[i - 1];
+                if (!increasing || trial.front() != 0 || trial.back() != N_) continue;
+                measure(trial, on_d);
+                const double tv = violation(D_, segment_of(trial, kh_));
+                if (tv < v * (1.0 - 1e-12)) {
+                    L = trial;
+                    v = tv;
+                    ++*moves;
+                    improved = true;
+                    break;
+                }
+            }
+            if (!improved) break;
+        }
         return v;
     }
 
@@ -1130,8 +1678,6 @@ private:
         const int last = static_cast<int>(L.size()) - 1;
         std::vector<int> trial, best;
         std::vector<double> D;
-        double checkpoint = v;  // V when the current stretch of n + 1 moves began
-        int stretch = 0;
         for (long it = 0; it < bound && v > 0.0; ++it) {
             double best_v = v;
             best.clear();
@@ -1175,14 +1721,10 @@ private:
             L = best;
             v = best_v;
             ++*moves;
-            if (++stretch > last) {  // n + 1 moves since the checkpoint
-                if (v > 0.9 * checkpoint) break;
-                checkpoint = v;
-                stretch = 0;
-            }
         }
         return v;
     }
+
 
     // The surrogate of segment [u, v] (see phase 2).
     double surrogate(const std::vector<double>& correction, int u, int v) const {
@@ -1329,7 +1871,8 @@ double spread_of(const std::vector<double>& D) {
 // Start from equal quantiles of the raw-path surrogate, then correct it by the true D a few
 // times (each segment's surrogate density scaled by D/surrogate, re-quantiled), then polish by
 // one-frame moves of single boundaries (see below). Every loop is bounded (5 corrections,
-// 2 · N·(n + 1) polishing moves).
+// 2 · N·(n + 1) polishing moves). The search compares the estimate of D (Measure::estimate);
+// the D returned is distances().
 std::vector<int> even_frames(Measure& m, int n, std::vector<double>& D) {
     const int N = m.N();
     std::vector<int> L;
@@ -1356,7 +1899,7 @@ std::vector<int> even_frames(Measure& m, int n, std::vector<double>& D) {
         for (int i = n; i >= 1; --i) out[i] = std::min(out[i], out[i + 1] - 1);
     };
     if (F[N] > 0.0) place(L);
-    m.distances(L, D);
+    m.estimate(L, D);
     std::vector<int> best = L;
     double best_spread = spread_of(D);
     for (int it = 0; it < 5; ++it) {
@@ -1369,7 +1912,7 @@ std::vector<int> even_frames(Measure& m, int n, std::vector<double>& D) {
                 density[k] = f > 0.0 ? density[k] * scale : uniform;
         }
         place(L);
-        m.distances(L, D);
+        m.estimate(L, D);
         const double sp = spread_of(D);
         if (sp < best_spread) {
             best_spread = sp;
@@ -1377,7 +1920,7 @@ std::vector<int> even_frames(Measure& m, int n, std::vector<double>& D) {
         }
     }
     L = best;
-    m.distances(L, D);
+    m.estimate(L, D);
     // Polish: steepest descent over one-frame moves of single boundaries, first on the
     // spread of log D (smooth: every segment counts), then on max/min itself.
     const long bound = static_cast<long>(N) * (n + 1);
@@ -1403,7 +1946,7 @@ std::vector<int> even_frames(Measure& m, int n, std::vector<double>& D) {
                     if (to <= L[i - 1] || to >= L[i + 1]) continue;
                     trial = L;
                     trial[i] = to;
-                    m.distances(trial, TD);
+                    m.estimate(trial, TD);
                     const double sc = score(TD);
                     if (sc < best_score * (1.0 - 1e-12)) {
                         best_score = sc;
@@ -1418,7 +1961,7 @@ std::vector<int> even_frames(Measure& m, int n, std::vector<double>& D) {
                         for (int dir : {-1, +1}) {
                             trial = L;
                             if (!shift_block(trial, lo, hi, dir)) continue;
-                            m.distances(trial, TD);
+                            m.estimate(trial, TD);
                             const double sc = score(TD);
                             if (sc < best_score * (1.0 - 1e-12)) {
                                 best_score = sc;
@@ -1430,8 +1973,9 @@ std::vector<int> even_frames(Measure& m, int n, std::vector<double>& D) {
             L = cand;
             cur = best_score;
         }
-        m.distances(L, D);
+        m.estimate(L, D);
     }
+    m.distances(L, D);  // the reported D
     return L;
 }
 
@@ -1504,17 +2048,48 @@ namespace {
 double pruned_dtw_cost(const Positions2D& a, const Positions2D& b, int window, double bound) {
     const int n = a.num_frames, J = a.num_joints;
     const double inf = std::numeric_limits<double>::infinity();
-    auto sqd = [&](int i, int j) {
-        double sum = 0.0;
+    // |a_i − b_j|² for four columns j0 … j0 + 3 at once (the same sum, term by term, per
+    // column: two columns per SSE2 register).
+    double block[4];
+    int block_i = -1, block_j = -4;
+    auto fill_block = [&](int i, int j0) {
         const Vec2* x = &a.data[static_cast<std::size_t>(i) * J];
-        const Vec2* y = &b.data[static_cast<std::size_t>(j) * J];
+#if defined(__SSE2__) || defined(_M_X64)
+        const Vec2* y[4];
+        for (int c = 0; c < 4; ++c) y[c] = &b.data[static_cast<std::size_t>(std::min(j0 + c, n - 1)) * J];
+        __m128d s01 = _mm_setzero_pd(), s23 = _mm_setzero_pd();
         for (int k = 0; k < J; ++k) {
-            const double dx = x[k].x - y[k].x;
-            sum += dx * dx;
-            const double dy = x[k].y - y[k].y;
-            sum += dy * dy;
+            const __m128d xx = _mm_set1_pd(x[k].x), xy = _mm_set1_pd(x[k].y);
+            const __m128d dx01 = _mm_sub_pd(xx, _mm_set_pd(y[1][k].x, y[0][k].x));
+            const __m128d dx23 = _mm_sub_pd(xx, _mm_set_pd(y[3][k].x, y[2][k].x));
+            s01 = _mm_add_pd(s01, _mm_mul_pd(dx01, dx01));
+            s23 = _mm_add_pd(s23, _mm_mul_pd(dx23, dx23));
+            const __m128d dy01 = _mm_sub_pd(xy, _mm_set_pd(y[1][k].y, y[0][k].y));
+            const __m128d dy23 = _mm_sub_pd(xy, _mm_set_pd(y[3][k].y, y[2][k].y));
+            s01 = _mm_add_pd(s01, _mm_mul_pd(dy01, dy01));
+            s23 = _mm_add_pd(s23, _mm_mul_pd(dy23, dy23));
         }
-        return sum;
+        _mm_storeu_pd(block, s01);
+        _mm_storeu_pd(block + 2, s23);
+#else
+        for (int c = 0; c < 4; ++c) {
+            const Vec2* y = &b.data[static_cast<std::size_t>(std::min(j0 + c, n - 1)) * J];
+            double sum = 0.0;
+            for (int k = 0; k < J; ++k) {
+                const double dx = x[k].x - y[k].x;
+                sum += dx * dx;
+                const double dy = x[k].y - y[k].y;
+                sum += dy * dy;
+            }
+            block[c] = sum;
+        }
+#endif
+        block_i = i;
+        block_j = j0;
+    };
+    auto sqd = [&](int i, int j) {
+        if (i != block_i || j < block_j || j >= block_j + 4) fill_block(i, j);
+        return block[j - block_j];
     };
     const int w = window == 0 ? n : window;
     // Buffer index j + 1 holds column j, index 0 the column before the first (as dtw.cpp).
@@ -1564,7 +2139,8 @@ public:
 
 private:
     double run(const std::vector<int>& frames, bool cut) const {
-        const Positions2D rebuilt = rebuild_trajectories(interval_, frames, s_.curve);
+        rebuild(frames);
+        const Positions2D& rebuilt = rebuilt_;
         const int n = interval_.num_frames, J = interval_.num_joints;
         double diagonal = 0.0;
         for (int i = 0; i < n; ++i) {
@@ -1586,9 +2162,96 @@ private:
         return std::sqrt(cost) / scale_;
     }
 
+    // rebuild_trajectories(interval_, frames, curve) into rebuilt_, with the arithmetic of
+    // Curve2D's construction and evaluate() (so the values are the same to the last bit) but
+    // without its per-call checks and allocations.
+    void rebuild(const std::vector<int>& frames) const {
+        const int F = interval_.num_frames, J = interval_.num_joints, m = static_cast<int>(frames.size()) - 1;
+        if (rebuilt_.num_frames != F || rebuilt_.num_joints != J) rebuilt_ = Positions2D(F, J);
+        P_.resize(frames.size());
+        seg_.resize(static_cast<std::size_t>(m));
+        M_.resize(frames.size());
+        cprime_.resize(frames.size());
+        rprime_.resize(frames.size());
+        du_.resize(static_cast<std::size_t>(m));
+        slope_.resize(static_cast<std::size_t>(m));
+        tangent_.resize(frames.size());
+        auto h = [&](int i) { return static_cast<double>(frames[i + 1]) - static_cast<double>(frames[i]); };
+        for (int j = 0; j < J; ++j) {
+            for (int i = 0; i <= m; ++i) P_[i] = interval_.at(frames[i], j);
+            switch (s_.curve) {
+                case CurveType::Linear:
+                    for (int i = 0; i < m; ++i) seg_[i] = {P_[i], P_[i + 1] - P_[i], Vec2(0.0), Vec2(0.0)};
+                    break;
+                case CurveType::NaturalCubic: {
+                    std::fill(M_.begin(), M_.end(), Vec2(0.0));
+                    if (m >= 2) {
+                        cprime_[0] = 0.0;
+                        rprime_[0] = Vec2(0.0);
+                        for (int i = 1; i < m; ++i) {
+                            const double lower = h(i - 1), upper = h(i);
+                            const double diag = 2.0 * (lower + upper);
+                            const Vec2 rhs = 6.0 * ((P_[i + 1] - P_[i]) / upper - (P_[i] - P_[i - 1]) / lower);
+                            const double lower_eff = (i == 1) ? 0.0 : lower;
+                            const double denom = diag - lower_eff * cprime_[i - 1];
+                            cprime_[i] = upper / denom;
+                            rprime_[i] = (rhs - lower_eff * rprime_[i - 1]) / denom;
+                        }
+                        M_[m - 1] = rprime_[m - 1];
+                        for (int i = m - 2; i >= 1; --i) M_[i] = rprime_[i] - cprime_[i] * M_[i + 1];
+                    }
+                    for (int i = 0; i < m; ++i) {
+                        const double hh = h(i) * h(i);
+                        seg_[i] = {P_[i], (P_[i + 1] - P_[i]) - hh * (2.0 * M_[i] + M_[i + 1]) / 6.0,
+                                   0.5 * hh * M_[i], hh * (M_[i + 1] - M_[i]) / 6.0};
+                    }
+                    break;
+                }
+                case CurveType::CatmullRom: {
+                    for (int i = 0; i < m; ++i) {
+                        const Vec2 chord = P_[i + 1] - P_[i];
+                        du_[i] = std::sqrt(glm::length(chord));
+                        slope_[i] = du_[i] > 0.0 ? chord / du_[i] : Vec2(0.0);
+                    }
+                    std::fill(tangent_.begin(), tangent_.end(), Vec2(0.0));
+                    if (m == 1) {
+                        tangent_[0] = tangent_[1] = slope_[0];
+                    } else if (m >= 2) {
+                        for (int i = 1; i < m; ++i) {
+                            const double sum = du_[i - 1] + du_[i];
+                            tangent_[i] = sum > 0.0 ? (du_[i] * slope_[i - 1] + du_[i - 1] * slope_[i]) / sum : Vec2(0.0);
+                        }
+                        tangent_[0] = 1.5 * slope_[0] - 0.5 * tangent_[1];
+                        tangent_[m] = 1.5 * slope_[m - 1] - 0.5 * tangent_[m - 1];
+                    }
+                    for (int i = 0; i < m; ++i) {
+                        const Vec2 p0 = P_[i], p1 = P_[i + 1];
+                        const Vec2 t0 = du_[i] * tangent_[i], t1 = du_[i] * tangent_[i + 1];
+                        seg_[i] = {p0, t0, 3.0 * (p1 - p0) - 2.0 * t0 - t1, 2.0 * (p0 - p1) + t0 + t1};
+                    }
+                    break;
+                }
+            }
+            // Curve::evaluate(t): the segment of t (upper_bound, clamped), s = (t − t_i)/h.
+            int i = 0;
+            for (int k = 0; k < F; ++k) {
+                const double t = static_cast<double>(k);
+                while (i + 1 < m && !(t < static_cast<double>(frames[i + 1]))) ++i;
+                const Cubic& c = seg_[i];
+                const double s = (t - static_cast<double>(frames[i])) / h(i);
+                rebuilt_.at(k, j) = c.c0 + s * (c.c1 + s * (c.c2 + s * c.c3));
+            }
+        }
+    }
+
     const Positions2D& interval_;
     const InbetweenSettings& s_;
     double scale_;
+    // rebuild()'s work buffers.
+    mutable Positions2D rebuilt_;
+    mutable std::vector<Vec2> P_, M_, rprime_, slope_, tangent_;
+    mutable std::vector<double> cprime_, du_;
+    mutable std::vector<Cubic> seg_;
 };
 
 void check_count(int count, int N) {
@@ -1614,18 +2277,20 @@ InbetweenResult even_result(Measure& m, int n, int kh, const InbetweenSettings& 
     r.even_ok = r.even_spread <= s.even_tolerance;
     // Resolution: the largest D one frame carries at a boundary, relative to the mean D.
     // With additive D every segment can be brought within ±that of the mean, so whole
-    // frames allow max/min ≤ (1 + ρ)/(1 − ρ) and no better guarantee exists.
+    // frames allow max/min ≤ (1 + ρ)/(1 − ρ) and no better guarantee exists. (Measured on
+    // the estimate: ρ is a bound's parameter, not a reported D.)
     r.even_resolution = 0.0;
     if (!r.still && n >= 1) {
         std::vector<int> trial;
-        std::vector<double> TD;
+        std::vector<double> TD, base;
+        m.estimate(r.frames, base);
         for (int i = 1; i <= n; ++i)
             for (int dir : {-1, +1}) {
                 trial = r.frames;
                 trial[i] += dir;
                 if (trial[i] <= trial[i - 1] || trial[i] >= trial[i + 1]) continue;
-                m.distances(trial, TD);
-                r.even_resolution = std::max(r.even_resolution, std::abs(TD[i - 1] - r.distances[i - 1]) * (n + 1));
+                m.estimate(trial, TD);
+                r.even_resolution = std::max(r.even_resolution, std::abs(TD[i - 1] - base[i - 1]) * (n + 1));
             }
     }
     return r;

@@ -352,3 +352,64 @@ TEST_CASE("settings and arguments are validated") {
     CHECK(spacing_from_string("even") == Spacing::Even);
     CHECK_THROWS_AS(spacing_from_string("fast"), SettingsError);
 }
+
+TEST_CASE("segment lengths stay accurate where a joint turns back (error-bounded quadrature)") {
+    // Joint 0 moves out and back inside one segment (its speed touches zero there), joint 1
+    // nearly stops inside another, joint 2 runs a smooth arc: D equals Curve2D's lengths.
+    const int N = 60;
+    Positions2D p(N + 1, 3);
+    for (int k = 0; k <= N; ++k) {
+        const double t = static_cast<double>(k) / N;
+        p.at(k, 0) = Vec2(std::sin(2.0 * kPi * t), 0.1 * t);
+        p.at(k, 1) = Vec2(std::pow(t - 0.5, 3) * 8.0, 0.2 * std::cos(kPi * t));
+        p.at(k, 2) = Vec2(std::cos(0.5 * kPi * t), std::sin(0.5 * kPi * t));
+    }
+    for (CurveType type : {CurveType::NaturalCubic, CurveType::CatmullRom}) {
+        for (const std::vector<int>& L : {std::vector<int>{0, 30, 60}, std::vector<int>{0, 7, 22, 38, 51, 60},
+                                          std::vector<int>{0, 1, 2, 58, 59, 60}}) {
+            CAPTURE(to_string(type));
+            std::vector<double> ref(L.size() - 1, 0.0);
+            for (int j = 0; j < 3; ++j) {
+                std::vector<double> knots;
+                std::vector<Vec2> pts;
+                for (int f : L) {
+                    knots.push_back(f);
+                    pts.push_back(p.at(f, j));
+                }
+                const std::vector<double> len = Curve2D(type, knots, pts).segment_lengths();
+                for (std::size_t s = 0; s < len.size(); ++s) ref[s] += len[s] / sum(len) / 3.0;
+            }
+            const std::vector<double> D = segment_distances(p, L, type);
+            for (std::size_t s = 0; s < D.size(); ++s) CHECK(D[s] == doctest::Approx(ref[s]).epsilon(1e-10));
+        }
+    }
+}
+
+TEST_CASE("automatic count: its DTW error is rebuild_error's to the last bit") {
+    // choose_inbetweens prunes its DTW (cells that cannot be on the optimal path); the error
+    // it reports and compares must be exactly the public one, with and without a band.
+    for (double peak : {0.3, 0.6}) {
+        const Positions2D p = ease_motion(84, peak);
+        for (CurveType type : {CurveType::NaturalCubic, CurveType::CatmullRom}) {
+            for (int window : {0, 5}) {
+                for (double thr : {0.02, 0.004, 0.0008}) {
+                    InbetweenSettings s;
+                    s.curve = type;
+                    s.dtw_window = window;
+                    s.dtw_threshold = thr;
+                    const InbetweenResult r = choose_inbetweens(p, 12, s);
+                    CAPTURE(peak);
+                    CAPTURE(window);
+                    CAPTURE(thr);
+                    CHECK(r.dtw_error == rebuild_error(p, r.frames, type, window));
+                    CHECK(r.cap_hit == (r.dtw_error > thr));
+                    // The count is the first that reaches the threshold.
+                    if (r.count >= 2) {
+                        const InbetweenResult prev = partition_tsume(p, r.count - 1, s);
+                        CHECK(rebuild_error(p, prev.frames, type, window) > thr);
+                    }
+                }
+            }
+        }
+    }
+}

@@ -15,11 +15,14 @@ length at 24 fps (every output frame a drawing, the densest koma), the tsume res
   segment_distances of the chosen frames;
 * meets C1 and C2, or reports why not, and only for a documented reason: ``no_freedom``
   (n = N − 1) or ``not_found`` in a dense placement (fewer than DENSE_FRAMES frames per
-  segment; measured: every not_found case on these clips has at most 7.75 frames per
-  segment, and the issue's "dense counts" are about 15).
+  segment; measured: 14 of the 1753 cases end not_found, all at 5.1–6.5 frames per segment,
+  in two intervals described in partition.hpp (Infeasibility)).
 
 Even spacing is within 10% where whole frames allow it (``even_resolution``), and the
 automatic count respects the slots and the DTW threshold.
+
+Each clip's intervals and each interval's whole tsume sequence (n = 1 … max, one C++ call)
+are computed once per session and shared by the tests below.
 """
 
 from __future__ import annotations
@@ -80,12 +83,30 @@ def max_count(N: int) -> int:
     return min(N - 1, max(1, N * FPS_OUT // int(FPS) - 1))
 
 
-def intervals(path: Path):
-    X, keys, first = clip_2d(str(path))
+@lru_cache(maxsize=None)
+def _intervals(path: str):
+    X, keys, first = clip_2d(path)
     ent, mean = P.joint_weighting(X[first:], [k - first for k in keys])
+    out = []
     for a, b in zip(keys[:-1], keys[1:]):
         iv = X[a : b + 1]
-        yield a, b, iv, P.joint_weights(iv, ent, mean)
+        out.append((a, b, iv, P.joint_weights(iv, ent, mean)))
+    return tuple(out)
+
+
+def intervals(path: Path):
+    """(a, b, 2D positions of frames a..b, joint weights) of every key interval of the clip."""
+    return _intervals(str(path))
+
+
+@lru_cache(maxsize=None)
+def sequence(path: str, a: int, b: int):
+    """The tsume results for n = 1 … max_count(N) of interval [a, b] of the clip (default
+    settings): element n − 1 is partition_tsume(iv, n) (PARTITION(n) builds on n − 1)."""
+    for a_, b_, iv, W in _intervals(path):
+        if (a_, b_) == (a, b):
+            return tuple(P.partition_tsume_sequence(iv, max_count(b - a), weights=W))
+    raise KeyError((a, b))
 
 
 def test_tsume_conditions_on_every_interval_and_count(mocap_clip: Path):
@@ -94,7 +115,7 @@ def test_tsume_conditions_on_every_interval_and_count(mocap_clip: Path):
         N = b - a
         if N < 2:
             continue
-        results = P.partition_tsume_sequence(iv, max_count(N), weights=W)
+        results = sequence(str(mocap_clip), a, b)
         for n, r in enumerate(results, start=1):
             where = f"{mocap_clip.name} [{a}, {b}] n={n}"
             cases += 1
@@ -118,13 +139,15 @@ def test_tsume_conditions_on_every_interval_and_count(mocap_clip: Path):
 
 
 def test_distances_agree_with_accurate_curve_lengths(mocap_clip: Path):
-    """D from the core's 16-point quadrature equals Algorithm 1 rebuilt from monaca.Curve's
-    adaptive lengths (1e-12), for one placement per interval."""
+    """D from the core's error-bounded quadrature equals Algorithm 1 rebuilt from
+    monaca.Curve's adaptive lengths, for one placement per interval."""
     for a, b, iv, W in intervals(mocap_clip):
         N = b - a
         if N < 4:
             continue
-        f = P.partition_tsume(iv, min(3, N - 1), weights=W).frames
+        n = min(3, N - 1)
+        seq = sequence(str(mocap_clip), a, b)
+        f = seq[n - 1].frames if len(seq) >= n else P.partition_tsume(iv, n, weights=W).frames
         D = np.zeros(len(f) - 1)
         wsum = 0.0
         for j in range(iv.shape[1]):
@@ -135,7 +158,7 @@ def test_distances_agree_with_accurate_curve_lengths(mocap_clip: Path):
                 continue
             D += W[j] * lengths / lengths.sum()
             wsum += W[j]
-        np.testing.assert_allclose(P.segment_distances(iv, f, weights=W), D / wsum, rtol=1e-7, atol=1e-10)
+        np.testing.assert_allclose(P.segment_distances(iv, f, weights=W), D / wsum, rtol=1e-9, atol=1e-12)
 
 
 def test_even_spacing_within_tolerance_where_frames_allow(mocap_clip: Path):
@@ -169,7 +192,12 @@ def test_automatic_count_respects_slots_and_threshold(mocap_clip: Path):
             assert r.count == 0, where
             continue
         assert r.cap_hit == (r.dtw_error > s.dtw_threshold), where
+        # The error the count was chosen by is rebuild_error's (the core's DTW is pruned).
+        assert r.dtw_error == P.rebuild_error(iv, r.frames), where
+        if r.count >= 1:
+            # The automatic count's frames are those of the tsume sequence at that count.
+            np.testing.assert_array_equal(r.frames, sequence(str(mocap_clip), a, b)[r.count - 1].frames)
         if r.count >= 2:
             # The count before was not good enough (the count is the first that is).
-            prev = P.partition_tsume(iv, r.count - 1, s, weights=W)
+            prev = sequence(str(mocap_clip), a, b)[r.count - 2]
             assert P.rebuild_error(iv, prev.frames) > s.dtw_threshold, where

@@ -135,10 +135,11 @@ int fastest_frame(const Positions2D& interval);
 /// Joints left out (decision): W_j = 0, and a joint whose curve through the chosen frames has
 /// total length ≤ 1e-12 (its points there coincide: R_j is undefined). When every joint is
 /// left out (a still interval) D is uniform, 1 / (number of segments).
-/// Lengths of the same cubics as Curve2D by Gauss–Legendre quadrature per segment (two
-/// 8-point panels checked against one, bisected where they differ by more than 1e-10
-/// relative), matching Curve2D::segment_length to about 1e-9 (tests compare them); cheaper
-/// than Curve2D's adaptive Gauss–Kronrod because Algorithm 2 evaluates D thousands of times. `weights` empty = every W_j = 1. Throws SettingsError ("frames",
+/// Lengths of the same cubics as Curve2D by Gauss–Legendre panels whose order follows from an
+/// a-priori error bound (the speed |P'| of a cubic is analytic except at the complex roots of
+/// P', which fix the Bernstein ellipse of each panel; see partition.cpp), at most 1e-13
+/// relative per panel, so D matches Curve2D::segment_length to about 1e-12 (tests compare
+/// them at 1e-9). `weights` empty = every W_j = 1. Throws SettingsError ("frames",
 /// "weights") for bad frames or a weights vector of the wrong size.
 std::vector<double> segment_distances(const Positions2D& interval, const std::vector<int>& frames,
                                       CurveType curve, const std::vector<double>& weights = {});
@@ -154,10 +155,24 @@ double rebuild_error(const Positions2D& interval, const std::vector<int>& frames
                      int dtw_window = 0);
 
 /// Why conditions C1/C2 (tsume) could not be met.
+///
+/// NotFound on the shared clips (14 of the 1753 (interval, n) cases of the mocap test, from
+/// 35 before phases 2b/2c of the final pass): all at 5.1–6.5 frames per segment (koma 1 at
+/// 24 fps from 120 fps), in two intervals — 05_02.bvh [95, 219] for n = 19–23, where the
+/// motion speeds up into the end key (the last one-frame segment already carries 0.6/m of D,
+/// so every segment on that side must carry at least that) and the left side has a speed
+/// spike every ~7 frames, and 002_08.bvh [1224, 1498] for n = 45–53 (a 60 fps capture
+/// resampled: frame-pair steps of equal length, a nearly flat speed over 200 frames, two
+/// nearly still end frames whose spline overshoots). There the unimodal placements are a very
+/// small set: neighbouring segments must differ by less than one frame's share, and the
+/// best placements found leave one or two pairs reversed by 0.1–1% of D. They are not proven
+/// infeasible (a random search outside the library finds a placement for some counts: the
+/// search here is bounded — descent, two surrogate programs, a linearized local program —
+/// not exhaustive), so they are reported, never hidden.
 enum class Infeasibility {
     None,        ///< They hold.
     NoFreedom,   ///< n = N − 1: every frame is chosen, so the D are fixed by the motion.
-    NotFound,    ///< The final pass and its constructive fallback found no placement.
+    NotFound,    ///< The final pass (descent and its constructive fallbacks) found no placement.
 };
 /// "none", "no_freedom", "not_found".
 const char* to_string(Infeasibility reason);
@@ -218,8 +233,12 @@ bool spacing_conditions(const std::vector<double>& distances, int segment, bool*
 /// Algorithm 2 (tsume-wari) for n = 1..max_count in one go: element i is the result for
 /// n = i + 1. PARTITION(n) starts from the result for n − 1 (final pass included), so each
 /// step adds one in-between to an arrangement that already meets C1/C2. See partition.cpp
-/// for the steps and their readings of the paper. `fastest` < 0: k_h = fastest_frame(interval).
-/// Throws SettingsError ("inbetweens.count") when max_count > N − 1 or < 0.
+/// for the steps and their readings of the paper. The searches compare an estimate of D
+/// (fixed Gauss–Legendre panels, within about 1e-5 of D); every reported D and the verdict
+/// on C1/C2 are segment_distances' (the verdict re-runs the final pass on D itself when the
+/// estimate accepted a placement that D does not). `fastest` < 0: k_h =
+/// fastest_frame(interval). Throws SettingsError ("inbetweens.count") when max_count > N − 1
+/// or < 0.
 std::vector<InbetweenResult> partition_tsume_sequence(const Positions2D& interval, int max_count,
                                                       const InbetweenSettings& settings = {},
                                                       const std::vector<double>& weights = {},
@@ -238,8 +257,10 @@ InbetweenResult partition_even(const Positions2D& interval, int count,
 /// The in-betweens of one interval as the settings ask: a fixed count (settings.count ≥ 0,
 /// clipped to max_count with cap_hit set) or the automatic count: a still interval gets 0,
 /// otherwise n = 1, 2, … until rebuild_error ≤ dtw_threshold, at most min(max_count, N − 1)
-/// (cap_hit when that limit stopped it). `max_count` < 0 means no slot limit.
-/// Throws SettingsError for invalid settings or a fixed count above N − 1.
+/// (cap_hit when that limit stopped it). `max_count` < 0 means no slot limit. The errors are
+/// rebuild_error's to the last bit, computed by a pruned DTW (cells above the diagonal
+/// path's cost, or above the threshold's while only "above it?" matters, cannot be on the
+/// optimal path). Throws SettingsError for invalid settings or a fixed count above N − 1.
 InbetweenResult choose_inbetweens(const Positions2D& interval, int max_count,
                                   const InbetweenSettings& settings = {},
                                   const std::vector<double>& weights = {}, int fastest = -1);
