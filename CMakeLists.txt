@@ -16,6 +16,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 find_package(glm CONFIG REQUIRED)
+find_package(Threads REQUIRED)  # convert() chooses in-betweens of key intervals in parallel
 
 if(MONACA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -28,7 +29,7 @@ add_library(monaca::monaca ALIAS monaca)
 target_include_directories(monaca PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(monaca PUBLIC glm::glm)
+target_link_libraries(monaca PUBLIC glm::glm Threads::Threads)
 # GLM's experimental extensions (gtx) are used for quaternion helpers.
 target_compile_definitions(monaca PUBLIC GLM_ENABLE_EXPERIMENTAL GLM_FORCE_CTOR_INIT)
 target_compile_options(monaca PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)

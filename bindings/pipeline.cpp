@@ -95,6 +95,9 @@ py::dict analysis_dict(Analysis& an) {
     for (const DrawingEdit& e : an.pose_edit.drawings) twists.append(py::make_tuple(e.twist_original, e.twist));
     d["twists"] = twists;
     d["unreachable"] = an.pose_edit.unreachable;
+    py::dict stages;
+    for (const StageTime& t : an.stages) stages[py::str(t.stage)] = t.seconds;
+    d["stage_seconds"] = stages;
     return d;
 }
 
@@ -109,12 +112,13 @@ void bind_pipeline(py::module_& m) {
     m.def("normalize_settings", [](const std::string& text) {
         return settings_to_json(settings_from_json(Json::parse(text, "settings"))).dump(2);
     }, py::arg("settings_json"), "Validates settings JSON; returns every setting with its value.");
-    m.def("convert", [](const Motion& motion, const std::string& settings_json, const std::string& source_path) {
+    m.def("convert", [](const Motion& motion, const std::string& settings_json, const std::string& source_path,
+                        int threads) {
         ConversionResult r;
         {
             py::gil_scoped_release release;
             const Settings s = settings_from_json(Json::parse(settings_json, "settings"));
-            r = convert(motion, s, source_path);
+            r = convert(motion, s, source_path, threads);
         }
         py::dict out;
         out["schedule"] = format_schedule(r.schedule);
@@ -123,5 +127,5 @@ void bind_pipeline(py::module_& m) {
         out["working"] = std::move(r.analysis.working);
         out["analysis"] = analysis_dict(r.analysis);
         return out;
-    }, py::arg("motion"), py::arg("settings_json") = "{}", py::arg("source_path") = "");
+    }, py::arg("motion"), py::arg("settings_json") = "{}", py::arg("source_path") = "", py::arg("threads") = 0);
 }

@@ -94,14 +94,17 @@ void forward_kinematics(const Motion& motion, Positions* positions, Rotations* r
         slot[static_cast<std::size_t>(j)] = motion.translation_slot(j);
     }
     Positions pos(F, J);
-    Rotations rot(F, J);
+    // World rotations of every frame only when asked for: world_positions alone would
+    // otherwise hold F × J quaternions it throws away (0.4 GB for an hour of 31 joints).
+    Rotations rot(rotations ? F : 0, J);
+    std::vector<Quat> scratch(rotations ? 0 : static_cast<std::size_t>(J));
     const Rotations& local = motion.rotations();
     const Positions& tr = motion.translations();
     for (int f = 0; f < F; ++f) {
         const Quat* lq = local.frame(f);
         const Vec3* lt = tr.frame(f);
         Vec3* wp = pos.frame(f);
-        Quat* wq = rot.frame(f);
+        Quat* wq = rotations ? rot.frame(f) : scratch.data();
         for (int j = 0; j < J; ++j) {
             const std::size_t u = static_cast<std::size_t>(j);
             const Vec3 t = slot[u] >= 0 ? lt[slot[u]] : offset[u];

@@ -7,7 +7,11 @@
 #include "monaca/view.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <exception>
+#include <thread>
 #include <set>
 #include <sstream>
 
@@ -44,23 +48,75 @@ std::vector<int> user_keyposes(const std::vector<int>& frames, int first, int la
     return {keys.begin(), keys.end()};
 }
 
+// What the parallel part of the in-between stage needs of one interval (decided serially,
+// in interval order, with the notices that go with it).
+struct IntervalJob {
+    InbetweenSettings inbetweens;
+    FastMotionSettings fast_motion;
+    bool fast = false;
+    int max_count = 0;
+};
+
+/// Calls body(0 … count − 1) on min(threads, count) threads (0 = the hardware's count), each
+/// taking the next index; an exception stops the others from starting new indices, and the
+/// one of the lowest index is rethrown, so errors are the same as in a serial run.
+template <class Body>
+void parallel_for(int count, int threads, const Body& body) {
+    if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    threads = std::min(threads, count);
+    if (threads <= 1) {
+        for (int i = 0; i < count; ++i) body(i);
+        return;
+    }
+    std::atomic<int> next{0};
+    std::atomic<bool> failed{false};
+    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(count));
+    const auto work = [&] {
+        for (int i; !failed.load(std::memory_order_relaxed) && (i = next.fetch_add(1)) < count;) {
+            try {
+                body(i);
+            } catch (...) {
+                errors[static_cast<std::size_t>(i)] = std::current_exception();
+                failed = true;
+            }
+        }
+    };
+    std::vector<std::thread> pool;
+    pool.reserve(static_cast<std::size_t>(threads) - 1);
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+    for (const std::exception_ptr& e : errors)
+        if (e) std::rethrow_exception(e);
+}
+
 }  // namespace
 
-ConversionResult convert(const Motion& input, const Settings& settings, const std::string& source_path) {
+ConversionResult convert(const Motion& input, const Settings& settings, const std::string& source_path, int threads) {
     settings.validate();
+    require_range("threads", threads, 0, kMaxThreads);
     if (input.num_frames() < 2)
         throw InputError("the motion has " + std::to_string(input.num_frames()) +
                          " frame(s); a conversion needs at least two");
     ConversionResult res;
     Analysis& an = res.analysis;
     Schedule& sch = res.schedule;
+    // Wall time per stage, for hosts and benchmarks that show where a conversion spends it.
+    auto clock_start = std::chrono::steady_clock::now();
+    const auto lap = [&](const char* stage) {
+        const auto now = std::chrono::steady_clock::now();
+        an.stages.push_back({stage, std::chrono::duration<double>(now - clock_start).count()});
+        clock_start = now;
+    };
 
     // Working rate (paper §7: captures analysed at 120 fps).
     an.working = std::abs(input.fps() - settings.working_fps) < 1e-9 ? input : resample(input, settings.working_fps);
     const Motion& m = an.working;
     const double fps = m.fps();
     const int F = m.num_frames();
+    lap("working rate");
     an.world = world_positions(m);
+    lap("forward kinematics");
     an.height = character_height(an.world);
     if (!(an.height > 0.0))
         throw InputError("the character has no height (every joint at the same height in every frame)");
@@ -76,6 +132,7 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
         an.keyposes = select_keyposes(an.world, fps, none, {});
         an.keyposes.keyposes = user_keyposes(settings.keyposes_frames, an.keyposes.first_usable_frame, F - 1);
     }
+    lap("key poses");
     const int first = an.keyposes.first_usable_frame;
     const std::vector<int>& keys = an.keyposes.keyposes;
     if (first > 0)
@@ -99,6 +156,7 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
             an.contacts[side].spans = (*settings.contact_spans)[side];
         }
     }
+    lap("foot contacts");
     // A host face bone gives the face direction (§6 (D)).
     std::vector<Vec3> face;
     if (!settings.face_joint.empty()) {
@@ -115,6 +173,7 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
     cut_keys.front() = 0;
     if (settings.camera) an.cut_plan = single_camera_plan(*settings.camera, F, cut_keys, fps);
     else an.cut_plan = plan_cuts(an.world, an.roles, speed, cut_keys, fps, H, settings.cuts, settings.view, face);
+    lap("cameras and cuts");
     std::vector<int> cut_of_interval(static_cast<std::size_t>(K), 0);
     an.projected = Positions2D(F, m.num_joints());
     for (std::size_t c = 0; c < an.cut_plan.cuts.size(); ++c) {
@@ -131,6 +190,7 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
     }
     if (first > 0) std::copy(an.projected.frame(first), an.projected.frame(first) + m.num_joints(), an.projected.frame(0));
 
+    lap("projection");
     // In-betweens per interval (§5.1–5.3).
     std::vector<int> komas(static_cast<std::size_t>(K));
     for (int i = 0; i < K; ++i) {
@@ -149,6 +209,7 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
     an.fast.assign(static_cast<std::size_t>(K), false);
     an.fast_motion.resize(static_cast<std::size_t>(K));
     an.weights.resize(static_cast<std::size_t>(K));
+    std::vector<IntervalJob> jobs(static_cast<std::size_t>(K));
     for (int i = 0; i < K; ++i) {
         const std::size_t u = static_cast<std::size_t>(i);
         const IntervalOverride* o = override_for(settings, i);
@@ -197,11 +258,22 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
         t.koma = koma;
         t.hold = hold;
         t.obake_hold = obake_hold;
+        jobs[u] = IntervalJob{is, fs, fast, max_count};
+    }
+    // The intervals' in-betweens are independent of each other once the cameras, the joint
+    // weighting and the slots are fixed, and they are most of a conversion's cost (§5.1–5.3
+    // per interval): they run on `threads` workers, each taking the next interval, and every
+    // result lands in its interval's place, so the output does not depend on the count.
+    parallel_for(K, threads, [&](int i) {
+        const std::size_t u = static_cast<std::size_t>(i);
+        const IntervalJob& job = jobs[u];
+        const int a = keys[u], b = keys[u + 1], N = b - a;
+        IntervalSchedule& iv = sch.intervals[u];
         const Positions2D sub = slice(an.projected, a, b);
         const std::vector<double> w = joint_weights(sub, weighting);
         an.weights[u] = w;
-        InbetweenResult r = choose_inbetweens(sub, max_count, is, w);
-        iv.count_capped = r.cap_hit && is.count < 0;
+        InbetweenResult r = choose_inbetweens(sub, job.max_count, job.inbetweens, w);
+        iv.count_capped = r.cap_hit && job.inbetweens.count < 0;
         if (settings.method != Method::Monaca) {
             // Baselines (spec §4): the same key poses, the same in-between count per interval
             // (MoNACA's, automatic or fixed) and the same timing model; only which frames differ.
@@ -219,10 +291,10 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
             }
             an.inbetweens[u] = std::move(r);
         } else {
-            iv.spacing = to_string(is.spacing);
+            iv.spacing = to_string(job.inbetweens.spacing);
             for (int f : r.inbetweens()) iv.inbetweens.push_back(a + f);
-            if (fast && N >= 2) {
-                const FastMotionResult fm = apply_fast_motion(sub, r.count, fs, is, w, &r);
+            if (job.fast && N >= 2) {
+                const FastMotionResult fm = apply_fast_motion(sub, r.count, job.fast_motion, job.inbetweens, w, &r);
                 iv.fast = true;
                 iv.inbetweens.clear();
                 for (std::size_t k = 1; k + 1 < fm.frames.size(); ++k) iv.inbetweens.push_back(a + fm.frames[k]);
@@ -232,9 +304,11 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
             }
             an.inbetweens[u] = std::move(r);
         }
+        IntervalTiming& t = timing[u];
         t.inbetweens = iv.inbetweens;
         t.obake = iv.obake;
-    }
+    });
+    lap("in-betweens");
     {
         std::string capped;
         for (int i = 0; i < K; ++i)
@@ -270,6 +344,7 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
     sch.settings = settings_to_json(settings);
     sch.validate();
 
+    lap("koma timing");
     // Pose editing (§5.4) on the drawings, then the stepped motion at fps_out.
     std::vector<DrawingRef> refs;
     for (const Drawing& d : sch.drawings) refs.push_back({d.source_frame, d.interval, d.role == DrawingRole::Key});
@@ -283,7 +358,7 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
         pe_over.push_back(p);
     }
     an.pose_edit = edit_drawings(m, an.roles, refs, {an.contacts[0].spans, an.contacts[1].spans}, settings.pose_edit,
-                                 pe_over, settings.timing.fps_out);
+                                 pe_over, settings.timing.fps_out, &an.world);
     if (an.pose_edit.unreachable > 0)
         sch.notices.push_back(std::to_string(an.pose_edit.unreachable) +
                               " hand or foot targets were out of reach; those limbs were straightened toward them");
@@ -293,8 +368,10 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
             forced += (forced.empty() ? "" : ", ") + std::to_string(an.pose_edit.intervals[static_cast<std::size_t>(fi)].interval);
         sch.notices.push_back("torso twist: the key poses force a change below phi or a drawing beyond the deviation bound in intervals " + forced);
     }
+    lap("pose editing");
     res.drawings = an.pose_edit.motion;
     res.motion = res.drawings.select_frames(sch.drawing_per_out_frame(), settings.timing.fps_out);
+    lap("output motion");
     return res;
 }
 

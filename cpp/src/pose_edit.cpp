@@ -329,7 +329,8 @@ PoseEditResult edit_drawings(const Motion& motion, const RoleMap& roles,
                              const std::vector<DrawingRef>& drawings,
                              const std::array<std::vector<FrameRange>, 2>& foot_contacts,
                              const PoseEditSettings& settings,
-                             const std::vector<PoseEditOverride>& per_interval, double fps) {
+                             const std::vector<PoseEditOverride>& per_interval, double fps,
+                             const Positions* world) {
     settings.validate();
     require_range("pose_edit.fps", fps, 1e-3, 1e4);
     const Skeleton& sk = motion.skeleton();
@@ -417,9 +418,15 @@ PoseEditResult edit_drawings(const Motion& motion, const RoleMap& roles,
     }
 
     // --- the source: forward kinematics, twist, contact targets -------------------------
-    Positions P;
-    Rotations W;
-    forward_kinematics(motion, &P, &W);
+    // Positions of every frame (the twist is unwrapped over all of them, contacts average
+    // over their spans); world rotations only at the drawings' frames, below.
+    if (world && (world->num_frames != F || world->num_joints != J))
+        throw InputError("pose_edit: the world positions given have " + std::to_string(world->num_frames) + " frames × " +
+                         std::to_string(world->num_joints) + " joints, the motion " + std::to_string(F) + " × " +
+                         std::to_string(J));
+    Positions own_world;
+    if (!world) own_world = world_positions(motion);
+    const Positions& P = world ? *world : own_world;
     const std::vector<double> twist_all = torso_twist(P, roles);
     // Mean ankle position of every contact span (paper §6: "接地中の足座標の平均値").
     std::array<std::vector<Vec3>, 2> contact_mean;
@@ -482,8 +489,8 @@ PoseEditResult edit_drawings(const Motion& motion, const RoleMap& roles,
     const std::vector<int> parent = sk.parents();
     std::vector<Vec3> local_t(static_cast<std::size_t>(J));
     std::vector<Quat> local_q(static_cast<std::size_t>(J));
-    std::vector<Vec3> wp;
-    std::vector<Quat> wq;
+    std::vector<Vec3> wp, Pw;
+    std::vector<Quat> wq, Wo;
     auto world_of_parent = [&](const std::vector<Quat>& rot, int j) {
         const int p = parent[static_cast<std::size_t>(j)];
         return p < 0 ? kIdentity : rot[static_cast<std::size_t>(p)];
@@ -494,11 +501,11 @@ PoseEditResult edit_drawings(const Motion& motion, const RoleMap& roles,
         DrawingEdit& de = result.drawings[static_cast<std::size_t>(i)];
         const PoseEditSettings& s = drawing_settings[static_cast<std::size_t>(i)];
         const Vec3* Po = P.frame(f);
-        const Quat* Wo = W.frame(f);
         for (int j = 0; j < J; ++j) {
             local_t[static_cast<std::size_t>(j)] = motion.local_translation(f, j);
             local_q[static_cast<std::size_t>(j)] = motion.rotations().at(f, j);
         }
+        pose_fk(parent, local_t, local_q, Pw, Wo);  // the source pose's world rotations
         // 1. Root yaw about the vertical through the hips (spec: yaw only, lean and bend kept).
         de.yaw_correction = wrap_degrees(de.twist - de.twist_original);
         const bool turned = de.yaw_correction != 0.0;

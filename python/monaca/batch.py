@@ -203,7 +203,8 @@ def convert_clip(src: str, bvh: str, schedule: str, settings_json: str, rel: str
         settings = monaca.Settings(json.loads(settings_json))
         motion = monaca.read_bvh(src)
         report["frames"], report["fps"] = int(motion.num_frames), float(motion.fps)
-        result = monaca.convert(motion, settings, source_path=src)
+        # One thread per worker: the batch runs its files in parallel processes already.
+        result = monaca.convert(motion, settings, source_path=src, threads=1)
         os.makedirs(os.path.dirname(bvh) or ".", exist_ok=True)
         monaca.write_schedule(result.schedule, schedule)
         try:

@@ -185,8 +185,11 @@ def _frames(text: Optional[str], name: str) -> list:
 @click.option("--settings", "settings_file", type=click.Path(exists=True, dir_okay=False),
               help="A JSON file of settings (as in a schedule's \"settings\"); options override it.")
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors.")
+@click.option("--threads", type=click.IntRange(0, 256), default=0, show_default=True,
+              help="Threads choosing the in-betweens (0 = one per CPU); the result is the same for any value.")
 @_setting_options
-def convert(file, output, schedule_path, convention, fixed_keyposes, keypose_frames, settings_file, quiet, **opts):
+def convert(file, output, schedule_path, convention, fixed_keyposes, keypose_frames, settings_file, quiet, threads,
+            **opts):
     """Convert a BVH file (or the built-in synthetic clip) into limited animation.
 
     Writes the stepped BVH at the output rate (every output frame shows its drawing's
@@ -211,7 +214,7 @@ def convert(file, output, schedule_path, convention, fixed_keyposes, keypose_fra
     out = Path(output) if output else Path("out") / f"{stem}_monaca.bvh"
     sched = Path(schedule_path) if schedule_path else out.with_suffix(".json")
     start = time.perf_counter()
-    result = monaca.convert(motion, settings, source_path=name)
+    result = monaca.convert(motion, settings, source_path=name, threads=threads)
     elapsed = time.perf_counter() - start
     out.parent.mkdir(parents=True, exist_ok=True)
     sched.parent.mkdir(parents=True, exist_ok=True)

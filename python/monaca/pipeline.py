@@ -145,7 +145,8 @@ class ConversionResult:
     analysis: Dict[str, Any] = field(default_factory=dict)
 
 
-def convert(motion, settings: Optional[Settings] = None, *, source_path: str = "", **overrides: Any) -> ConversionResult:
+def convert(motion, settings: Optional[Settings] = None, *, source_path: str = "", threads: int = 0,
+            **overrides: Any) -> ConversionResult:
     """Converts a motion into limited animation on the koma grid (every stage of the paper).
 
     Args:
@@ -153,6 +154,8 @@ def convert(motion, settings: Optional[Settings] = None, *, source_path: str = "
         settings: a :class:`Settings`; keyword ``overrides`` (``koma=2``, ``keyposes=6`` …)
             are applied on top.
         source_path: recorded in the schedule's ``source.path``.
+        threads: threads choosing the key intervals' in-betweens, in [0, 256]; 0 = one per
+            CPU, 1 = the calling thread only. The result is the same for every value.
 
     Raises:
         SettingsError: a setting outside its range (named, with the range).
@@ -160,7 +163,7 @@ def convert(motion, settings: Optional[Settings] = None, *, source_path: str = "
         InputError: a motion that cannot be converted (e.g. a single frame).
     """
     s = (settings or Settings()).copy(**overrides)
-    out = _core.convert(motion, s.to_json(), str(source_path))
+    out = _core.convert(motion, s.to_json(), str(source_path), int(threads))
     return ConversionResult(
         schedule=Schedule.from_json(out["schedule"], "<conversion>"),
         motion=out["motion"],

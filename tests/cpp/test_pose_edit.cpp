@@ -768,6 +768,14 @@ TEST_CASE("edit_drawings: a real turn keeps changes of at least phi; contacts pi
     const PoseEditResult r = edit_drawings(m, roles, d, contacts);
     const Positions P0 = world_positions(m);
     const Positions P1 = world_positions(r.motion);
+    {
+        // The pipeline hands over the world positions it has: the same edit, to the bit.
+        const PoseEditResult given = edit_drawings(m, roles, d, contacts, {}, {}, 1.0, &P0);
+        CHECK(given.motion.rotations().data == r.motion.rotations().data);
+        CHECK(given.unreachable == r.unreachable);
+        const Positions short_world(P0.num_frames - 1, P0.num_joints);
+        CHECK_THROWS_AS(edit_drawings(m, roles, d, contacts, {}, {}, 1.0, &short_world), InputError);
+    }
 
     const IntervalEdit& turn = r.intervals[1];
     CHECK(turn.plan.kind == TwistPlanKind::Changes);

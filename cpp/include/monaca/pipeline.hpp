@@ -19,6 +19,12 @@
 
 namespace monaca {
 
+/// One stage of a conversion and the wall time it took.
+struct StageTime {
+    std::string stage;
+    double seconds = 0.0;
+};
+
 /// The intermediate results, for hosts that show them (speed graph, contacts, triangles).
 struct Analysis {
     Motion working;                     ///< the source at the working rate
@@ -34,6 +40,10 @@ struct Analysis {
     std::vector<FastMotionResult> fast_motion;  ///< per interval (empty frames when not fast)
     std::vector<std::vector<double>> weights;   ///< per interval: Algorithm 1's joint weights W_j
     PoseEditResult pose_edit;                 ///< per drawing
+    /// Wall time of each stage, in the order they ran ("working rate", "forward kinematics",
+    /// "key poses", "foot contacts", "cameras and cuts", "projection", "in-betweens",
+    /// "koma timing", "pose editing", "output motion").
+    std::vector<StageTime> stages;
 };
 
 struct ConversionResult {
@@ -47,7 +57,14 @@ struct ConversionResult {
 /// cuts, 2D projection, in-betweens (Algorithm 2 or a baseline), fast motion, koma timing,
 /// torso-twist omission and IK pinning. Throws SettingsError, RoleError or InputError with
 /// a message naming what was wrong. `source_path` only fills the schedule's source.path.
+/// `threads`: how many threads choose the key intervals' in-betweens (the costly stage; each
+/// interval is independent): 0 = as many as the hardware has, 1 = the calling thread only,
+/// at most kMaxThreads (SettingsError "threads" outside [0, kMaxThreads]). The result does not
+/// depend on it, byte for byte; it is not a setting and is not written to the schedule.
 ConversionResult convert(const Motion& motion, const Settings& settings = {},
-                         const std::string& source_path = "");
+                         const std::string& source_path = "", int threads = 0);
+
+/// The largest `threads` convert accepts.
+constexpr int kMaxThreads = 256;
 
 }  // namespace monaca

@@ -271,7 +271,9 @@ struct PoseEditResult {
 /// belongs to both); the first and the last drawing must be keys. `foot_contacts` are the
 /// left and right foot's contact spans in source frames (contacts.hpp gives them; any user
 /// edit is fine). `per_interval` overrides settings per DrawingRef::interval. The result
-/// motion has the given fps.
+/// motion has the given fps. `world`: the motion's world positions (world_positions) when
+/// the caller has them already, so they are not computed again (InputError when its size is
+/// not the motion's).
 ///
 /// Throws SettingsError for bad settings or overrides (naming "pose_edit.*"), InputError for
 /// drawings that are not as described (naming the drawing), a source frame or contact span
@@ -282,6 +284,6 @@ PoseEditResult edit_drawings(const Motion& motion, const RoleMap& roles,
                              const std::array<std::vector<FrameRange>, 2>& foot_contacts,
                              const PoseEditSettings& settings = {},
                              const std::vector<PoseEditOverride>& per_interval = {},
-                             double fps = 1.0);
+                             double fps = 1.0, const Positions* world = nullptr);
 
 }  // namespace monaca
