@@ -130,7 +130,7 @@ def extraction_jobs(res):
     weights = an.get("weights")
     if weights is None or len(weights) != len(sch.intervals):
         ent, mean = P.joint_weighting(proj[first:], [k - first for k in keys])
-        weights = [P.joint_weights(proj[iv.start : iv.end + 1], ent, mean) for iv in sch.intervals]
+        weights = [P.joint_weights(res.interval_projection(i), ent, mean) for i in range(len(sch.intervals))]
     base = _inbetween_settings(sch)
     obake = int(sch.settings.get("fast", {}).get("obake", 1))
     obake_hold = int(sch.settings.get("timing", {}).get("obake_hold", 0))
@@ -143,7 +143,7 @@ def extraction_jobs(res):
         held = iv.koma if obake_hold == 0 else min(obake_hold, iv.koma)
         reserved = obake if an["fast"][i] and held == iv.koma else 0
         max_count = max(0, min(slots[i] - 1 - reserved, b - a - 1))
-        ivs.append((a, b, n, max_count, np.ascontiguousarray(proj[a : b + 1]),
+        ivs.append((a, b, n, max_count, np.ascontiguousarray(res.interval_projection(i)),
                     np.asarray(weights[i], dtype=np.float64)))
 
     def monaca_fixed():

@@ -53,6 +53,7 @@ py::dict analysis_dict(Analysis& an) {
     for (const FootContacts& f : an.contacts) contacts.append(spans(f.spans));
     d["contacts"] = contacts;
     d["projected"] = monaca_py::to_numpy(std::move(an.projected), 2);
+    d["interval_ends"] = monaca_py::to_numpy(std::move(an.interval_ends), 2);
     d["fast"] = an.fast;
     py::list ibs;
     for (const InbetweenResult& r : an.inbetweens) {

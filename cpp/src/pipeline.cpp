@@ -182,11 +182,16 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
             cut_of_interval[static_cast<std::size_t>(i)] = static_cast<int>(c);
     }
     // Each interval is seen through its own cut's camera, key frames included at both ends.
+    // The end key is the next interval's start key too: `projected` keeps the next one's view
+    // of it, `interval_ends` this one's, so that an interval before a cut is measured (§5.1's
+    // D, the DTW count) wholly through its own camera.
+    an.interval_ends = Positions2D(K, m.num_joints());
     for (int i = 0; i < K; ++i) {
         const Camera& cam = an.cut_plan.cuts[static_cast<std::size_t>(cut_of_interval[static_cast<std::size_t>(i)])].camera;
         const int a = keys[static_cast<std::size_t>(i)], b = keys[static_cast<std::size_t>(i) + 1];
         const Positions2D p = project(slice(an.world, a, b), cam, H);
         std::copy(p.data.begin(), p.data.end(), an.projected.frame(a));
+        std::copy(p.frame(b - a), p.frame(b - a) + m.num_joints(), an.interval_ends.frame(i));
     }
     if (first > 0) std::copy(an.projected.frame(first), an.projected.frame(first) + m.num_joints(), an.projected.frame(0));
 
@@ -269,7 +274,8 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
         const IntervalJob& job = jobs[u];
         const int a = keys[u], b = keys[u + 1], N = b - a;
         IntervalSchedule& iv = sch.intervals[u];
-        const Positions2D sub = slice(an.projected, a, b);
+        Positions2D sub = slice(an.projected, a, b);
+        std::copy(an.interval_ends.frame(i), an.interval_ends.frame(i) + sub.num_joints, sub.frame(N));
         const std::vector<double> w = joint_weights(sub, weighting);
         an.weights[u] = w;
         InbetweenResult r = choose_inbetweens(sub, job.max_count, job.inbetweens, w);

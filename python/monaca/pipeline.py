@@ -144,6 +144,18 @@ class ConversionResult:
     working: Any
     analysis: Dict[str, Any] = field(default_factory=dict)
 
+    def interval_projection(self, interval: int) -> np.ndarray:
+        """Key interval ``interval``'s 2D trajectories, ``(N + 1, J, 2)`` in units of H, as the
+        in-between stage measured them: every frame through the interval's own camera. (In
+        ``analysis["projected"]`` the end key is the next interval's start, seen through the
+        next cut's camera when a cut falls there; ``analysis["interval_ends"]`` holds it.)"""
+        iv = self.schedule.intervals[interval]
+        out = np.array(self.analysis["projected"][iv.start : iv.end + 1], dtype=np.float64)
+        ends = self.analysis.get("interval_ends")
+        if ends is not None and len(ends) == len(self.schedule.intervals):
+            out[-1] = ends[interval]
+        return out
+
 
 def convert(motion, settings: Optional[Settings] = None, *, source_path: str = "", threads: int = 0,
             **overrides: Any) -> ConversionResult:

@@ -426,7 +426,6 @@ def trajectory_plot(result, path: PathLike, interval: Optional[int] = None, *,
     i = _interval_index(result, interval)
     iv = result.schedule.intervals[i]
     frames, info = _interval_frames(result, i)
-    proj = np.asarray(result.analysis["projected"], dtype=np.float64)
     roles = result.analysis.get("roles")
     if roles is None:
         import monaca
@@ -439,7 +438,7 @@ def trajectory_plot(result, path: PathLike, interval: Optional[int] = None, *,
             idx.append(int(roles[r]))
         except Exception:
             raise SettingsError(f"joints: unknown role {r!r}", "joints") from None
-    seg = proj[iv.start: iv.end + 1]
+    seg = result.interval_projection(i)
     local = np.array(frames) - iv.start
     kh_local = int(info.get("fastest_frame", int(np.argmax(np.linalg.norm(np.diff(seg, axis=0), axis=2).mean(axis=1))) + 1))
     kh = iv.start + kh_local
@@ -526,7 +525,7 @@ def spacing_chart(result, path: PathLike, interval: Optional[int] = None, *,
     if len(dist) != len(frames) - 1:
         from .partition import segment_distances, fastest_frame
 
-        seg = np.ascontiguousarray(np.asarray(result.analysis["projected"])[iv.start: iv.end + 1])
+        seg = np.ascontiguousarray(result.interval_projection(i))
         dist = list(segment_distances(seg, local, iv.curve))
         kh = int(fastest_frame(seg))
     else:

@@ -14,8 +14,9 @@ sorted and unique. Local frame numbers are ``frame - a``.
 
 **Reconstruction error against the source, DTW** (``dtw_step``, ``dtw_curve`` and their
 per-interval tuples), in units of the character height H. The source is the interval's 2D
-joint trajectories at the working rate, ``analysis["projected"][a:b+1]`` (every joint, seen
-through the interval's cut camera, already divided by H), ``N + 1`` frames of ``J`` joints.
+joint trajectories at the working rate, ``result.interval_projection(i)`` (every joint, seen
+through the interval's cut camera, its end key included, already divided by H), ``N + 1``
+frames of ``J`` joints.
 
 * *stepped* (``dtw_step``): what a viewer of the stepped animation sees — the sequence of
   the interval's drawn poses, in order, each once (a hold repeats a pose; DTW's warping
@@ -228,6 +229,15 @@ def quality(result, schedule=None, *, fast_threshold: Optional[float] = None,
     ivs = sch.intervals
     K = len(ivs)
 
+    ends = an.get("interval_ends")
+
+    def interval_2d(i: int, iv) -> np.ndarray:
+        # As the pipeline measured it: the end key through this interval's own camera.
+        src = np.array(projected[iv.start : iv.end + 1], dtype=np.float64)
+        if ends is not None and len(ends) == K:
+            src[-1] = ends[i]
+        return src
+
     per_interval: List[List[int]] = [[iv.start, iv.end] for iv in ivs]
     for d in sch.drawings:
         per_interval[d.interval].append(d.source_frame)
@@ -237,7 +247,7 @@ def quality(result, schedule=None, *, fast_threshold: Optional[float] = None,
     weights = an.get("weights")
     if weights is None or len(weights) != K:
         ent, mean = joint_weighting(projected[first:], [k - first for k in keys])
-        weights = [joint_weights(projected[iv.start : iv.end + 1], ent, mean) for iv in ivs]
+        weights = [joint_weights(interval_2d(i, iv), ent, mean) for i, iv in enumerate(ivs)]
     ib = an.get("inbetweens") or []
 
     step, curve_err, lengths = [], [], []
@@ -245,7 +255,7 @@ def quality(result, schedule=None, *, fast_threshold: Optional[float] = None,
     c2s: List[Optional[bool]] = []
     J = projected.shape[1]
     for i, iv in enumerate(ivs):
-        src = projected[iv.start : iv.end + 1]
+        src = interval_2d(i, iv)
         local = _local(per_interval[i], iv.start, iv.end)
         step.append(stepped_error(src, local))
         curve_err.append(rebuild_error(src, local, iv.curve))

@@ -60,7 +60,7 @@ def test_omission_satisfies_eq3(converted) -> None:
     fm = r.analysis["fast_motion"][0]
     frames = [0] + [f - iv.start for f in iv.inbetweens] + [iv.end - iv.start]
     assert fm["frames"] == frames
-    sub = r.analysis["projected"][iv.start : iv.end + 1]
+    sub = r.interval_projection(0)
     D = segment_distances(sub, frames, iv.curve, r.analysis["weights"][0])
     assert D.sum() == pytest.approx(1.0)
     a, b = iv.omitted
@@ -89,7 +89,7 @@ def test_drawings_decelerate_into_and_out_of_the_span(converted) -> None:
     _, r = converted
     (iv,) = r.schedule.intervals
     frames = [0] + [f - iv.start for f in iv.inbetweens] + [iv.end - iv.start]
-    sub = r.analysis["projected"][iv.start : iv.end + 1]
+    sub = r.interval_projection(0)
     D = segment_distances(sub, frames, iv.curve, r.analysis["weights"][0])
     h = frames.index(iv.omitted[0] - iv.start)
     before, after = D[:h], D[h + 1 :]

@@ -35,6 +35,10 @@ struct Analysis {
     std::vector<FootContacts> contacts; ///< left, right
     CutPlan cut_plan;
     Positions2D projected;              ///< every frame through its cut's camera (units of H)
+    /// Row i: interval i's end key through interval i's own camera (in `projected` that frame
+    /// is the next interval's start, seen through the next cut's camera when a cut falls
+    /// there). Interval i's trajectories are projected[a..b−1] followed by this row.
+    Positions2D interval_ends;
     std::vector<InbetweenResult> inbetweens;  ///< per interval (MoNACA method)
     std::vector<bool> fast;                   ///< per interval
     std::vector<FastMotionResult> fast_motion;  ///< per interval (empty frames when not fast)
