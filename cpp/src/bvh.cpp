@@ -466,6 +466,21 @@ void write_joint(std::string& out, const Skeleton& sk, int j, int depth, std::ve
 std::string format_bvh(const Motion& motion) {
     const Skeleton& sk = motion.skeleton();
     const int F = motion.num_frames(), J = sk.num_joints();
+    // A name is the rest of its "JOINT" line, trimmed, and "{" may follow it on that line:
+    // names a host allows but that would read back as another name (or not at all) are
+    // refused before anything is written, so a file is never one the reader rejects.
+    for (int j = 0; j < J; ++j) {
+        const std::string& n = sk.joint(j).name;
+        const char* why = nullptr;
+        if (n.find_first_of("\n\r") != std::string::npos) why = "contains a line break";
+        else if (n.find('\0') != std::string::npos) why = "contains a NUL character";
+        else if (n.front() == ' ' || n.front() == '\t' || n.back() == ' ' || n.back() == '\t')
+            why = "starts or ends with a blank";
+        else if (n.back() == '{') why = "ends with '{'";
+        if (why)
+            throw InputError("joint " + std::to_string(j) + " " + quoted(n) + ": a BVH joint name " + why +
+                             " cannot be written so that it reads back; rename the joint");
+    }
     std::string out;
     out.reserve(static_cast<std::size_t>(F) * static_cast<std::size_t>(sk.num_channels()) * 11 + 4096);
     out += "HIERARCHY\n";

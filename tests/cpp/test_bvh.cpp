@@ -121,6 +121,30 @@ TEST_CASE("write_bvh is atomic and reports unwritable paths") {
     CHECK_THROWS_AS(read_bvh((dir / "nope.bvh").string()), IoError);
 }
 
+TEST_CASE("format_bvh refuses joint names that would not read back, and writes nothing") {
+    const Motion m = parse_bvh(monaca_test::small_bvh(2));
+    const fs::path dir = fs::temp_directory_path() / "monaca_test_bvh_names";
+    fs::create_directories(dir);
+    for (const std::string bad : {std::string("Left\nArm"), std::string("Arm\r"), std::string(" Arm"),
+                                  std::string("Arm\t"), std::string("Arm{"), std::string("A\0rm", 4)}) {
+        std::vector<Joint> joints = m.skeleton().joints();
+        joints.back().name = bad;
+        const Motion renamed(Skeleton(joints), m.fps(), m.rotations(), m.translated_joints(), m.translations(),
+                             m.convention());
+        CAPTURE(bad);
+        CHECK_THROWS_WITH_AS(format_bvh(renamed), doctest::Contains("rename the joint"), InputError);
+        CHECK_THROWS_AS(write_bvh(renamed, (dir / "x.bvh").string()), InputError);
+        CHECK_FALSE(fs::exists(dir / "x.bvh"));
+    }
+    // Inner blanks and other characters are fine and read back as they are.
+    std::vector<Joint> joints = m.skeleton().joints();
+    joints.back().name = "CC_Base L Hand (2)";
+    const Motion spaced(Skeleton(joints), m.fps(), m.rotations(), m.translated_joints(), m.translations(),
+                        m.convention());
+    CHECK(parse_bvh(format_bvh(spaced)).skeleton().joints().back().name == "CC_Base L Hand (2)");
+    fs::remove_all(dir);
+}
+
 TEST_CASE("every shared capture reads and round-trips") {
     const fs::path root(MONACA_SHARED_MOCAP);
     if (!fs::exists(root)) {
