@@ -478,8 +478,8 @@ std::string format_bvh(const Motion& motion) {
             why = "starts or ends with a blank";
         else if (n.back() == '{') why = "ends with '{'";
         if (why)
-            throw InputError("joint " + std::to_string(j) + " " + quoted(n) + ": a BVH joint name " + why +
-                             " cannot be written so that it reads back; rename the joint");
+            throw InputError("joint " + std::to_string(j) + " " + quoted(n) + ": the name " + why +
+                             ", which a BVH file cannot hold so that it reads back; rename the joint");
     }
     std::string out;
     out.reserve(static_cast<std::size_t>(F) * static_cast<std::size_t>(sk.num_channels()) * 11 + 4096);
