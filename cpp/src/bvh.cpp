@@ -311,6 +311,10 @@ Motion parse_bvh(const std::string& text, const std::string& source_name, const 
     const int C = skeleton.num_channels();
     if (static_cast<long long>(F) * C > BvhLimits::max_values)
         lx.fail("the motion has more than " + std::to_string(BvhLimits::max_values) + " values");
+    if (static_cast<long long>(F) * J > BvhLimits::max_frame_joints)
+        lx.fail("the motion has " + std::to_string(F) + " frames × " + std::to_string(J) + " joints = " +
+                std::to_string(static_cast<long long>(F) * J) + ", more than the supported " +
+                std::to_string(BvhLimits::max_frame_joints) + " (about 7 GB to convert)");
     std::vector<int> translated;
     for (int j = 0; j < J; ++j)
         if (skeleton.joint(j).has_position_channels()) translated.push_back(j);

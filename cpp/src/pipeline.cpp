@@ -1,6 +1,7 @@
 #include "monaca/pipeline.hpp"
 
 #include "monaca/baselines.hpp"
+#include "monaca/bvh.hpp"
 #include "monaca/error.hpp"
 #include "monaca/fast_motion.hpp"
 #include "monaca/timing.hpp"
@@ -109,7 +110,19 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
         clock_start = now;
     };
 
-    // Working rate (paper §7: captures analysed at 120 fps).
+    // Working rate (paper §7: captures analysed at 120 fps). The memory of a conversion grows
+    // with working frames × joints: the budget of BvhLimits is checked before any of it.
+    {
+        const double frames = std::floor((input.num_frames() - 1) * settings.working_fps / input.fps() + 1e-9) + 1.0;
+        const double budget = static_cast<double>(BvhLimits::max_frame_joints);
+        if (frames * input.num_joints() > budget) {
+            std::ostringstream os;
+            os << "the motion is " << static_cast<long long>(frames) << " frames at the working rate ("
+               << settings.working_fps << " fps) × " << input.num_joints() << " joints, more than the supported "
+               << BvhLimits::max_frame_joints << " frame-joints (about 7 GB to convert); convert it in parts";
+            throw InputError(os.str());
+        }
+    }
     an.working = std::abs(input.fps() - settings.working_fps) < 1e-9 ? input : resample(input, settings.working_fps);
     const Motion& m = an.working;
     const double fps = m.fps();

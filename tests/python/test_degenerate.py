@@ -152,7 +152,7 @@ CASES = [
      "parse_at_line('\\n'.join(lines), 'nan.bvh', row + 1)", ("ParseError", ["frame 5", "value 8", "not finite"])),
     ("frame rate so low that 120 fps would need billions of frames",
      "monaca.convert(motion(fps=1e-9, rotations=ROT[:3], translations=TR[:3]))",
-     ("InputError", ["fps would become more than", "frame limit"])),
+     ("InputError", ["frames at the working rate (120 fps)", "more than the supported 100000000 frame-joints"])),
     ("huge offsets (1e300) write and read back as BVH",
      "m = motion(offsets=OFFSETS * 1e300, rotations=ROT[:2], translations=TR[:2] * 1e300)\n"
      "back = monaca.parse_bvh(bvh_text(m), convention='replace')\n"
@@ -161,8 +161,12 @@ CASES = [
      "True", RESULT),
     ("BVH header claiming 20 million frames over 2 frames of data",
      "text = bvh_text(motion(rotations=ROT[:2], translations=TR[:2])).replace('Frames: 2', 'Frames: 20000000')\n"
-     "monaca.parse_bvh(text, 'claim.bvh')  # 20e6 frames x 69 channels: 11 GB if reserved up front",
-     ("ParseError", ["'Frames: 20000000'", "data ends after 2 frames"])),
+     "monaca.parse_bvh(text, 'claim.bvh')  # 20e6 frames x 21 joints: beyond the frames x joints budget",
+     ("ParseError", ["claim.bvh", "20000000 frames", "more than the supported 100000000"])),
+    ("BVH header claiming 4 million frames over 2 frames of data",
+     "text = bvh_text(motion(rotations=ROT[:2], translations=TR[:2])).replace('Frames: 2', 'Frames: 4000000')\n"
+     "monaca.parse_bvh(text, 'claim.bvh')  # 4e6 frames x 69 channels: 2.2 GB if reserved up front",
+     ("ParseError", ["'Frames: 4000000'", "data ends after 2 frames"])),
     ("BVH joint name ending in '{' (write_bvh could not write it back)",
      "text = bvh_text(motion(rotations=ROT[:2], translations=TR[:2])).replace('JOINT Spine\\n', 'JOINT Spine{ {\\n', 1)\n"
      "monaca.parse_bvh(text, 'brace.bvh')", ("ParseError", ["brace.bvh:", "'Spine{' ends with '{'"])),

@@ -21,6 +21,11 @@ struct BvhLimits {
     static constexpr int max_joints = 10000;
     static constexpr long long max_frames = 50'000'000;
     static constexpr long long max_values = 2'000'000'000;  // frames × channels
+    /// Frames × joints: the memory of a motion and of a conversion grows with it (rotations
+    /// are kept for every joint, channels or not; convert() needs 50–70 bytes per working
+    /// frame and joint), so 1e8 is about 7 GB: 7.5 hours of a 31-joint capture at 120 fps,
+    /// 2.3 hours of a 100-joint one. convert() checks the same budget at its working rate.
+    static constexpr long long max_frame_joints = 100'000'000;
 };
 
 /// Parses BVH text. `source_name` is used in error messages. Throws ParseError (with the
