@@ -177,6 +177,8 @@ void parse_joint(Lexer& lx, std::vector<Joint>& joints, int parent, int depth) {
         expect(lx, "{");
     }
     if (jt.name.empty()) lx.fail_at(name_line, "a joint has no name");
+    if (jt.name.find('\0') != std::string::npos)  // format_bvh refuses it: no file could hold it for every reader
+        lx.fail_at(name_line, "joint name " + quoted(jt.name) + " contains a NUL character");
     if (jt.name.back() == '{')  // "JOINT a{ {": the writer's "JOINT a{" would read back as "a"
         lx.fail_at(name_line, "joint name " + quoted(jt.name) + " ends with '{'");
     for (const Joint& o : joints)

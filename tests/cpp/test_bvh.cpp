@@ -136,6 +136,11 @@ TEST_CASE("format_bvh refuses joint names that would not read back, and writes n
         CHECK_THROWS_AS(write_bvh(renamed, (dir / "x.bvh").string()), InputError);
         CHECK_FALSE(fs::exists(dir / "x.bvh"));
     }
+    // The reader refuses a NUL in a name too (it would otherwise read what no writer writes).
+    std::string nul = monaca_test::small_bvh(2);
+    const std::size_t at = nul.find("JOINT ") + 7;
+    nul.insert(at, std::string(1, '\0'));
+    CHECK_THROWS_WITH_AS(parse_bvh(nul), doctest::Contains("NUL"), ParseError);
     // Inner blanks and other characters are fine and read back as they are.
     std::vector<Joint> joints = m.skeleton().joints();
     joints.back().name = "CC_Base L Hand (2)";
