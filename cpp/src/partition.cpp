@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -440,6 +441,50 @@ double cubic_length(const Cubic& c) {
     return speed_integral(c.c1.x, c.c1.y, 2.0 * c.c2.x, 2.0 * c.c2.y, 3.0 * c.c3.x, 3.0 * c.c3.y);
 }
 
+// Four floats for phase 2d's model (Measure::local_distance): GCC/Clang vector extensions
+// (SSE where available), else a plain struct.
+#if defined(__GNUC__) || defined(__clang__)
+typedef float F4 __attribute__((vector_size(16)));
+inline F4 f4(float v) { return F4{v, v, v, v}; }
+inline F4 load4(const float* p) {
+    F4 r;
+    std::memcpy(&r, p, sizeof r);
+    return r;
+}
+#if defined(__SSE__) || defined(__SSE2__) || defined(_M_X64)
+inline F4 sqrt4(F4 v) { return reinterpret_cast<F4>(_mm_sqrt_ps(reinterpret_cast<__m128>(v))); }
+inline F4 max4(F4 a, F4 b) { return reinterpret_cast<F4>(_mm_max_ps(reinterpret_cast<__m128>(a), reinterpret_cast<__m128>(b))); }
+#else
+inline F4 sqrt4(F4 v) { return F4{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])}; }
+inline F4 max4(F4 a, F4 b) { return a > b ? a : b; }
+#endif
+inline F4 positive_or_zero(F4 test, F4 v) { return test > f4(0.0f) ? v : f4(0.0f); }
+#else
+struct F4 {
+    float v[4];
+    float operator[](int i) const { return v[i]; }
+};
+inline F4 f4(float x) { return F4{{x, x, x, x}}; }
+inline F4 load4(const float* p) { return F4{{p[0], p[1], p[2], p[3]}}; }
+#define MONACA_F4_OP(op)                                                                  \
+    inline F4 operator op(F4 a, F4 b) {                                                  \
+        return F4{{a.v[0] op b.v[0], a.v[1] op b.v[1], a.v[2] op b.v[2], a.v[3] op b.v[3]}}; \
+    }                                                                                     \
+    inline F4& operator op##=(F4& a, F4 b) { return a = a op b; }
+MONACA_F4_OP(+)
+MONACA_F4_OP(-)
+MONACA_F4_OP(*)
+MONACA_F4_OP(/)
+#undef MONACA_F4_OP
+inline F4 sqrt4(F4 a) { return F4{{std::sqrt(a.v[0]), std::sqrt(a.v[1]), std::sqrt(a.v[2]), std::sqrt(a.v[3])}}; }
+inline F4 max4(F4 a, F4 b) {
+    return F4{{std::max(a.v[0], b.v[0]), std::max(a.v[1], b.v[1]), std::max(a.v[2], b.v[2]), std::max(a.v[3], b.v[3])}};
+}
+inline F4 positive_or_zero(F4 t, F4 a) {
+    return F4{{t.v[0] > 0 ? a.v[0] : 0.0f, t.v[1] > 0 ? a.v[1] : 0.0f, t.v[2] > 0 ? a.v[2] : 0.0f, t.v[3] > 0 ? a.v[3] : 0.0f}};
+}
+#endif
+
 /// The interval's trajectories in a layout the inner loops like, and the work buffers for
 /// rebuilding the curves through any list of chosen frames. The cubics are those of
 /// curves.cpp (natural cubic: the same tridiagonal system, whose factorization depends on
@@ -563,6 +608,191 @@ public:
             F[k] = F[k - 1] + step;
         }
         return F;
+    }
+
+    /// Phase 2d's local model (Tsume::window_program), frozen at placement L: each active
+    /// joint's factor W_j / (T_j · Σ W) of Algorithm 1 with T_j its total length through L (0
+    /// for a joint left out), and the natural spline's second derivatives at L's knots. False
+    /// when every joint is left out (D is uniform: nothing to model).
+    bool freeze(const std::vector<int>& L) {
+        const int m = static_cast<int>(L.size()) - 1, A = active();
+        const std::size_t Wz = static_cast<std::size_t>(lanes_);
+        if (xf_.empty()) {  // single-precision copies of xs_, ys_ for local_distance()
+            xf_.assign(xs_.begin(), xs_.end());
+            yf_.assign(ys_.begin(), ys_.end());
+        }
+        fscale_.assign(Wz, 0.0f);
+        fMx_.assign(Wz * (m + 1), 0.0f);
+        fMy_.assign(Wz * (m + 1), 0.0f);
+        if (still()) return false;
+        prepare_knots(L);
+        double used = 0.0;
+        std::vector<double> scale(static_cast<std::size_t>(A), 0.0);
+        for (int a = 0; a < A; ++a) {
+            build(L, a);
+            double total = 0.0;
+            for (int s = 0; s < m; ++s) total += cubic_length(cubic_[s]);
+            if (type_ == CurveType::NaturalCubic && static_cast<int>(M_.size()) == m + 1)
+                for (int i = 0; i <= m; ++i) {
+                    fMx_[i * Wz + a] = static_cast<float>(M_[i].x);
+                    fMy_[i * Wz + a] = static_cast<float>(M_[i].y);
+                }
+            if (!(total > 1e-12)) continue;  // left out, as in compute()
+            scale[a] = weight_[a] / total;
+            used += weight_[a];
+        }
+        if (!(used > 0.0)) return false;
+        for (int a = 0; a < A; ++a) fscale_[a] = static_cast<float>(scale[a] / used);
+        return true;
+    }
+
+    /// The modelled D of the segment [x[2], x[3]] among the knots x[0] … x[5] (frames of the
+    /// consecutive knots s − 2 … s + 3 of a placement; −1 beyond a key), knot index `s` of the
+    /// frozen placement: Σ_j scale_j · ℓ_j with ℓ_j the length of joint j's curve segment
+    /// built from these knots. Exact for Catmull-Rom and linear curves (their segment depends
+    /// on x[1] … x[4] only, paper §5.1's curves); for the natural spline the second
+    /// derivatives at the inner knots among x[1] … x[4] solve the spline's equations there
+    /// (curves.cpp's tridiagonal system, restricted) with those at x[0] and x[5] frozen at the
+    /// placement's knots s − 2 and s + 3: a knot's influence decays by about 2 − √3 per knot,
+    /// so freezing two knots away errs far less than freezing the neighbours would (measured on
+    /// the dense mocap cases: a one-knot move changes a joint's segment length by up to 100%,
+    /// frozen neighbours mispredict that by up to 40%, frozen second neighbours by a few %).
+    /// Single precision, four joints at a time, lengths by one 8-point Gauss–Legendre panel:
+    /// the model is corrected to the measured D at its own placement, so only differences
+    /// matter, and those are compared with margins of 1e-3 or more.
+    double local_distance(const int* x, int s, int m) const {
+        const GaussRule& g = gauss_rules()[8];
+        const std::size_t Wz = static_cast<std::size_t>(lanes_);
+        const float h = static_cast<float>(x[3] - x[2]);
+        // Natural spline: unknowns M_i for the inner knots among x[1..4] (a consecutive run
+        // [u0, u1]); the system's factorization depends on the knots only.
+        int u0 = 5, u1 = 0;
+        float cp[6] = {}, iden[6] = {}, lw[6] = {}, ilo[6] = {}, iup[6] = {}, lo[6] = {}, up[6] = {};
+        if (type_ == CurveType::NaturalCubic) {
+            for (int i = 1; i <= 4; ++i)
+                if (x[i] > 0 && x[i] < N_) {
+                    u0 = std::min(u0, i);
+                    u1 = std::max(u1, i);
+                }
+            for (int i = u0; i <= u1; ++i) {
+                lo[i] = static_cast<float>(x[i] - x[i - 1]);
+                up[i] = static_cast<float>(x[i + 1] - x[i]);
+                ilo[i] = 6.0f / lo[i];
+                iup[i] = 6.0f / up[i];
+                lw[i] = i == u0 ? 0.0f : lo[i];
+                const float den = 2.0f * (lo[i] + up[i]) - lw[i] * (i == u0 ? 0.0f : cp[i - 1]);
+                iden[i] = 1.0f / den;
+                cp[i] = up[i] * iden[i];
+            }
+        }
+        const bool frozen_lo = u0 == 1 && s >= 2, frozen_hi = u1 == 4 && s + 3 <= m;
+        const float* mlx = frozen_lo ? &fMx_[(s - 2) * Wz] : nullptr;
+        const float* mly = frozen_lo ? &fMy_[(s - 2) * Wz] : nullptr;
+        const float* mhx = frozen_hi ? &fMx_[(s + 3) * Wz] : nullptr;
+        const float* mhy = frozen_hi ? &fMy_[(s + 3) * Wz] : nullptr;
+        float node[8], weight[8];
+        for (int k = 0; k < 8; ++k) {
+            node[k] = static_cast<float>(0.5 + 0.5 * g.x[k]);
+            weight[k] = static_cast<float>(0.5 * g.w[k]);
+        }
+        F4 acc = f4(0.0f);
+        for (std::size_t a = 0; a < Wz; a += 4) {
+            auto X = [&](int i) { return load4(&xf_[static_cast<std::size_t>(x[i]) * Wz + a]); };
+            auto Y = [&](int i) { return load4(&yf_[static_cast<std::size_t>(x[i]) * Wz + a]); };
+            const F4 p1x = X(2), p1y = Y(2), p2x = X(3), p2y = Y(3);
+            F4 Ax, Ay, Bx = f4(0.0f), By = f4(0.0f), Cx = f4(0.0f), Cy = f4(0.0f);  // P' = A + uB + u²C
+            if (type_ == CurveType::Linear) {
+                Ax = p2x - p1x;
+                Ay = p2y - p1y;
+            } else if (type_ == CurveType::NaturalCubic) {
+                F4 Mx[6], My[6], rx[6], ry[6];
+                for (int i = 0; i < 6; ++i) Mx[i] = My[i] = f4(0.0f);
+                for (int i = u0; i <= u1; ++i) {
+                    const F4 ax = X(i - 1), ay = Y(i - 1), bx = X(i), by = Y(i), cx = X(i + 1), cy = Y(i + 1);
+                    F4 qx = (cx - bx) * f4(iup[i]) - (bx - ax) * f4(ilo[i]);
+                    F4 qy = (cy - by) * f4(iup[i]) - (by - ay) * f4(ilo[i]);
+                    if (i == u0 && mlx) {
+                        qx -= f4(lo[i]) * load4(mlx + a);
+                        qy -= f4(lo[i]) * load4(mly + a);
+                    }
+                    if (i == u1 && mhx) {
+                        qx -= f4(up[i]) * load4(mhx + a);
+                        qy -= f4(up[i]) * load4(mhy + a);
+                    }
+                    if (i > u0) {
+                        qx -= f4(lw[i]) * rx[i - 1];
+                        qy -= f4(lw[i]) * ry[i - 1];
+                    }
+                    rx[i] = qx * f4(iden[i]);
+                    ry[i] = qy * f4(iden[i]);
+                }
+                if (u0 <= u1) {
+                    Mx[u1] = rx[u1];
+                    My[u1] = ry[u1];
+                    for (int i = u1 - 1; i >= u0; --i) {
+                        Mx[i] = rx[i] - f4(cp[i]) * Mx[i + 1];
+                        My[i] = ry[i] - f4(cp[i]) * My[i + 1];
+                    }
+                }
+                // The cubic of build(): c1 = Δp − h²(2M1 + M2)/6, c2 = h²M1/2, c3 = h²(M2 − M1)/6.
+                const F4 hh = f4(h * h);
+                Ax = (p2x - p1x) - hh * (f4(2.0f) * Mx[2] + Mx[3]) * f4(1.0f / 6.0f);
+                Ay = (p2y - p1y) - hh * (f4(2.0f) * My[2] + My[3]) * f4(1.0f / 6.0f);
+                Bx = hh * Mx[2];
+                By = hh * My[2];
+                Cx = hh * (Mx[3] - Mx[2]) * f4(0.5f);
+                Cy = hh * (My[3] - My[2]) * f4(0.5f);
+            } else {
+                // Centripetal Catmull-Rom with "natural" end tangents, as build().
+                auto slope = [](F4 cx, F4 cy, F4& du, F4& sx, F4& sy) {
+                    du = sqrt4(sqrt4(cx * cx + cy * cy));
+                    const F4 inv = f4(1.0f) / max4(du, f4(1e-30f));
+                    sx = positive_or_zero(du, cx * inv);
+                    sy = positive_or_zero(du, cy * inv);
+                };
+                auto tangent = [](F4 du0, F4 s0x, F4 s0y, F4 du1, F4 s1x, F4 s1y, F4& tx, F4& ty) {
+                    const F4 sum = du0 + du1;
+                    const F4 inv = f4(1.0f) / max4(sum, f4(1e-30f));
+                    tx = positive_or_zero(sum, (du1 * s0x + du0 * s1x) * inv);
+                    ty = positive_or_zero(sum, (du1 * s0y + du0 * s1y) * inv);
+                };
+                F4 du, sx, sy, du0 = f4(0.0f), s0x = f4(0.0f), s0y = f4(0.0f), du2 = f4(0.0f), s2x = f4(0.0f),
+                               s2y = f4(0.0f);
+                slope(p2x - p1x, p2y - p1y, du, sx, sy);
+                if (x[1] >= 0) slope(p1x - X(1), p1y - Y(1), du0, s0x, s0y);
+                if (x[4] >= 0) slope(X(4) - p2x, Y(4) - p2y, du2, s2x, s2y);
+                F4 t1x = sx, t1y = sy, t2x = sx, t2y = sy;
+                if (x[1] >= 0 || x[4] >= 0) {
+                    if (x[1] >= 0) tangent(du0, s0x, s0y, du, sx, sy, t1x, t1y);
+                    if (x[4] >= 0) tangent(du, sx, sy, du2, s2x, s2y, t2x, t2y);
+                    if (x[1] < 0) {
+                        t1x = f4(1.5f) * sx - f4(0.5f) * t2x;
+                        t1y = f4(1.5f) * sy - f4(0.5f) * t2y;
+                    }
+                    if (x[4] < 0) {
+                        t2x = f4(1.5f) * sx - f4(0.5f) * t1x;
+                        t2y = f4(1.5f) * sy - f4(0.5f) * t1y;
+                    }
+                }
+                // c1 = du·T1, c2 = 3Δp − 2c1 − du·T2, c3 = −2Δp + c1 + du·T2.
+                const F4 c1x = du * t1x, c1y = du * t1y, v2x = du * t2x, v2y = du * t2y;
+                const F4 dx = p2x - p1x, dy = p2y - p1y;
+                Ax = c1x;
+                Ay = c1y;
+                Bx = f4(2.0f) * (f4(3.0f) * dx - f4(2.0f) * c1x - v2x);
+                By = f4(2.0f) * (f4(3.0f) * dy - f4(2.0f) * c1y - v2y);
+                Cx = f4(3.0f) * (c1x + v2x - f4(2.0f) * dx);
+                Cy = f4(3.0f) * (c1y + v2y - f4(2.0f) * dy);
+            }
+            F4 len = f4(0.0f);
+            for (int k = 0; k < 8; ++k) {
+                const F4 u = f4(node[k]);
+                const F4 vx = Ax + u * (Bx + u * Cx), vy = Ay + u * (By + u * Cy);
+                len += f4(weight[k]) * sqrt4(vx * vx + vy * vy);
+            }
+            acc += load4(&fscale_[a]) * len;
+        }
+        return static_cast<double>(acc[0]) + acc[1] + acc[2] + acc[3];
     }
 
 private:
@@ -774,8 +1004,12 @@ private:
         }
         D.assign(static_cast<std::size_t>(m), 0.0);
         total_.assign(Wz, 0.0);
-        for (int s = 0; s < m; ++s)
-            for (int a = 0; a < W; ++a) total_[a] += seglen_[s * Wz + a];
+        {
+            double* __restrict tot = total_.data();
+            const float* __restrict len = seglen_.data();
+            for (int s = 0; s < m; ++s)
+                for (int a = 0; a < W; ++a) tot[a] += len[s * Wz + a];
+        }
         double used = 0.0;
         for (int a = 0; a < A; ++a) {
             if (!(total_[a] > 1e-12)) {  // R_j undefined: points coincide at the chosen frames
@@ -786,10 +1020,32 @@ private:
             used += weight_[a];
         }
         for (int a = A; a < W; ++a) total_[a] = 0.0;
-        for (int s = 0; s < m; ++s) {
-            double d = 0.0;
-            for (int a = 0; a < A; ++a) d += total_[a] * seglen_[s * Wz + a];
-            D[s] = d;
+        {
+            // Four segments at a time: each D[s] still sums its joints in order (the same
+            // value), but four independent sums keep the adder busy instead of one chain.
+            const double* __restrict tot = total_.data();
+            const float* __restrict len = seglen_.data();
+            int s = 0;
+            for (; s + 4 <= m; s += 4) {
+                const float *l0 = len + s * Wz, *l1 = l0 + Wz, *l2 = l1 + Wz, *l3 = l2 + Wz;
+                double d0 = 0.0, d1 = 0.0, d2 = 0.0, d3 = 0.0;
+                for (int a = 0; a < A; ++a) {
+                    d0 += tot[a] * l0[a];
+                    d1 += tot[a] * l1[a];
+                    d2 += tot[a] * l2[a];
+                    d3 += tot[a] * l3[a];
+                }
+                D[s] = d0;
+                D[s + 1] = d1;
+                D[s + 2] = d2;
+                D[s + 3] = d3;
+            }
+            for (; s < m; ++s) {
+                const float* l0 = len + s * Wz;
+                double d = 0.0;
+                for (int a = 0; a < A; ++a) d += tot[a] * l0[a];
+                D[s] = d;
+            }
         }
         if (!(used > 0.0)) {
             std::fill(D.begin(), D.end(), 1.0 / m);
@@ -827,13 +1083,34 @@ private:
 
         for (int s = 0; s < m; ++s) {
             if (!chord_dirty_[s]) continue;
-            for (int a = 0; a < W; ++a) {
-                const std::size_t k = s * Wz + a;
-                const double cx = X(s + 1)[a] - X(s)[a], cy = Y(s + 1)[a] - Y(s)[a];
-                edu_[k] = std::sqrt(std::sqrt(cx * cx + cy * cy));
-                sx_[k] = edu_[k] > 0.0 ? cx / edu_[k] : 0.0;
-                sy_[k] = edu_[k] > 0.0 ? cy / edu_[k] : 0.0;
+            const double* __restrict x0 = X(s);
+            const double* __restrict x1 = X(s + 1);
+            const double* __restrict y0 = Y(s);
+            const double* __restrict y1 = Y(s + 1);
+            double* __restrict du = &edu_[s * Wz];
+            double* __restrict sx = &sx_[s * Wz];
+            double* __restrict sy = &sy_[s * Wz];
+#if defined(__SSE2__) || defined(_M_X64)
+            // Two lanes at a time; IEEE sqrt and division are exact-rounded in SSE2 as in
+            // scalar code, and the mask stands for the scalar branch, so the values are the
+            // same to the bit.
+            for (int a = 0; a < W; a += 2) {
+                const __m128d cx = _mm_sub_pd(_mm_loadu_pd(x1 + a), _mm_loadu_pd(x0 + a));
+                const __m128d cy = _mm_sub_pd(_mm_loadu_pd(y1 + a), _mm_loadu_pd(y0 + a));
+                const __m128d d = _mm_sqrt_pd(_mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(cx, cx), _mm_mul_pd(cy, cy))));
+                const __m128d pos = _mm_cmpgt_pd(d, _mm_setzero_pd());
+                _mm_storeu_pd(du + a, d);
+                _mm_storeu_pd(sx + a, _mm_and_pd(pos, _mm_div_pd(cx, d)));
+                _mm_storeu_pd(sy + a, _mm_and_pd(pos, _mm_div_pd(cy, d)));
             }
+#else
+            for (int a = 0; a < W; ++a) {
+                const double cx = x1[a] - x0[a], cy = y1[a] - y0[a];
+                du[a] = std::sqrt(std::sqrt(cx * cx + cy * cy));
+                sx[a] = du[a] > 0.0 ? cx / du[a] : 0.0;
+                sy[a] = du[a] > 0.0 ? cy / du[a] : 0.0;
+            }
+#endif
         }
         if (m == 1) {
             if (tangent_dirty_[0])
@@ -844,12 +1121,31 @@ private:
         } else {
             for (int i = 1; i < m; ++i) {
                 if (!tangent_dirty_[i]) continue;
-                for (int a = 0; a < W; ++a) {
-                    const std::size_t k = i * Wz + a;
-                    const double d0 = edu_[k - Wz], d1 = edu_[k], sum = d0 + d1;
-                    tx_[k] = sum > 0.0 ? (d1 * sx_[k - Wz] + d0 * sx_[k]) / sum : 0.0;
-                    ty_[k] = sum > 0.0 ? (d1 * sy_[k - Wz] + d0 * sy_[k]) / sum : 0.0;
+                const double* __restrict d0p = &edu_[(i - 1) * Wz];
+                const double* __restrict d1p = &edu_[i * Wz];
+                const double* __restrict sx0 = &sx_[(i - 1) * Wz];
+                const double* __restrict sx1 = &sx_[i * Wz];
+                const double* __restrict sy0 = &sy_[(i - 1) * Wz];
+                const double* __restrict sy1 = &sy_[i * Wz];
+                double* __restrict tx = &tx_[i * Wz];
+                double* __restrict ty = &ty_[i * Wz];
+#if defined(__SSE2__) || defined(_M_X64)
+                for (int a = 0; a < W; a += 2) {  // as the chords above: the same values
+                    const __m128d d0 = _mm_loadu_pd(d0p + a), d1 = _mm_loadu_pd(d1p + a);
+                    const __m128d sum = _mm_add_pd(d0, d1);
+                    const __m128d pos = _mm_cmpgt_pd(sum, _mm_setzero_pd());
+                    const __m128d nx = _mm_add_pd(_mm_mul_pd(d1, _mm_loadu_pd(sx0 + a)), _mm_mul_pd(d0, _mm_loadu_pd(sx1 + a)));
+                    const __m128d ny = _mm_add_pd(_mm_mul_pd(d1, _mm_loadu_pd(sy0 + a)), _mm_mul_pd(d0, _mm_loadu_pd(sy1 + a)));
+                    _mm_storeu_pd(tx + a, _mm_and_pd(pos, _mm_div_pd(nx, sum)));
+                    _mm_storeu_pd(ty + a, _mm_and_pd(pos, _mm_div_pd(ny, sum)));
                 }
+#else
+                for (int a = 0; a < W; ++a) {
+                    const double d0 = d0p[a], d1 = d1p[a], sum = d0 + d1;
+                    tx[a] = sum > 0.0 ? (d1 * sx0[a] + d0 * sx1[a]) / sum : 0.0;
+                    ty[a] = sum > 0.0 ? (d1 * sy0[a] + d0 * sy1[a]) / sum : 0.0;
+                }
+#endif
             }
             if (tangent_dirty_[0])
                 for (int a = 0; a < W; ++a) {
@@ -865,13 +1161,48 @@ private:
         }
         for (int s = 0; s < m; ++s) {
             if (!seg_dirty_[s]) continue;
-            float* c = &coef_[s * 6 * Wz];
+            float* __restrict c = &coef_[s * 6 * Wz];
+            const double* __restrict du = &edu_[s * Wz];
+            const double* __restrict tx0 = &tx_[s * Wz];
+            const double* __restrict ty0 = &ty_[s * Wz];
+            const double* __restrict tx1 = &tx_[(s + 1) * Wz];
+            const double* __restrict ty1 = &ty_[(s + 1) * Wz];
+            const double* __restrict x0 = X(s);
+            const double* __restrict x1 = X(s + 1);
+            const double* __restrict y0 = Y(s);
+            const double* __restrict y1 = Y(s + 1);
+            // c1 = t0, c2 = 3Δ − 2t0 − t1, c3 = −2Δ + t0 + t1 (the speed's coefficients: c1,
+            // 2 c2, 3 c3), each rounded to single precision as the lengths are taken in it.
+#if defined(__SSE2__) || defined(_M_X64)
+            // Four lanes at a time (W is a multiple of 4): the same double operations as the
+            // scalar loop below, and cvtpd2ps rounds as static_cast<float> does.
+            const __m128d two = _mm_set1_pd(2.0), three = _mm_set1_pd(3.0), mtwo = _mm_set1_pd(-2.0);
+            auto store4 = [](float* out, __m128d lo, __m128d hi) {
+                _mm_storeu_ps(out, _mm_movelh_ps(_mm_cvtpd_ps(lo), _mm_cvtpd_ps(hi)));
+            };
+            for (int a = 0; a < W; a += 4) {
+                __m128d v[6][2];
+                for (int h = 0; h < 2; ++h) {
+                    const int b = a + 2 * h;
+                    const __m128d d = _mm_loadu_pd(du + b);
+                    const __m128d t0x = _mm_mul_pd(d, _mm_loadu_pd(tx0 + b)), t0y = _mm_mul_pd(d, _mm_loadu_pd(ty0 + b));
+                    const __m128d t1x = _mm_mul_pd(d, _mm_loadu_pd(tx1 + b)), t1y = _mm_mul_pd(d, _mm_loadu_pd(ty1 + b));
+                    const __m128d dx = _mm_sub_pd(_mm_loadu_pd(x1 + b), _mm_loadu_pd(x0 + b));
+                    const __m128d dy = _mm_sub_pd(_mm_loadu_pd(y1 + b), _mm_loadu_pd(y0 + b));
+                    v[0][h] = t0x;
+                    v[1][h] = t0y;
+                    v[2][h] = _mm_mul_pd(two, _mm_sub_pd(_mm_sub_pd(_mm_mul_pd(three, dx), _mm_mul_pd(two, t0x)), t1x));
+                    v[3][h] = _mm_mul_pd(two, _mm_sub_pd(_mm_sub_pd(_mm_mul_pd(three, dy), _mm_mul_pd(two, t0y)), t1y));
+                    v[4][h] = _mm_mul_pd(three, _mm_add_pd(_mm_add_pd(_mm_mul_pd(mtwo, dx), t0x), t1x));
+                    v[5][h] = _mm_mul_pd(three, _mm_add_pd(_mm_add_pd(_mm_mul_pd(mtwo, dy), t0y), t1y));
+                }
+                for (int r = 0; r < 6; ++r) store4(c + r * W + a, v[r][0], v[r][1]);
+            }
+#else
             for (int a = 0; a < W; ++a) {
-                const std::size_t k = s * Wz + a;
-                const double t0x = edu_[k] * tx_[k], t0y = edu_[k] * ty_[k];
-                const double t1x = edu_[k] * tx_[k + Wz], t1y = edu_[k] * ty_[k + Wz];
-                const double dx = X(s + 1)[a] - X(s)[a], dy = Y(s + 1)[a] - Y(s)[a];
-                // c1 = t0, c2 = 3Δ − 2t0 − t1, c3 = −2Δ + t0 + t1
+                const double t0x = du[a] * tx0[a], t0y = du[a] * ty0[a];
+                const double t1x = du[a] * tx1[a], t1y = du[a] * ty1[a];
+                const double dx = x1[a] - x0[a], dy = y1[a] - y0[a];
                 c[a] = static_cast<float>(t0x);
                 c[W + a] = static_cast<float>(t0y);
                 c[2 * W + a] = static_cast<float>(2.0 * (3.0 * dx - 2.0 * t0x - t1x));
@@ -879,6 +1210,7 @@ private:
                 c[4 * W + a] = static_cast<float>(3.0 * (-2.0 * dx + t0x + t1x));
                 c[5 * W + a] = static_cast<float>(3.0 * (-2.0 * dy + t0y + t1y));
             }
+#endif
         }
     }
 
@@ -1096,6 +1428,8 @@ private:
     int lanes_ = 0;
     std::vector<double> xs_, ys_, px_, py_, rx_, ry_, mx_, my_, tx_, ty_, sx_, sy_;
     std::vector<float> coef_, seglen_;
+    // Phase 2d's frozen model (freeze()): positions, joint factors, second derivatives.
+    std::vector<float> xf_, yf_, fscale_, fMx_, fMy_;
     // estimate()'s Catmull-Rom cache: the placement last estimated and what changed since.
     std::vector<int> est_frames_;
     int est_fpp_ = 0;
@@ -1438,6 +1772,11 @@ private:
     //   2c. A program over the best placement's own neighbourhood: every knot within ±2
     //       frames, the D of each segment modelled from measured single-knot moves (see
     //       local_program), the closest placement (Σ|ΔL|) that the model makes unimodal.
+    //   2d. An exact program on a four-knot model of D (segment s from knots s − 1 … s + 2,
+    //       as Catmull-Rom is; see window_program), every knot within ±2, then ±3 frames,
+    //       rebuilt around each placement it finds, from the best placement and from those
+    //       2a and 2b built. Added for the dense mocap cases that 2a–2c left (issue 4: 14 of
+    //       1753 → 1; see Infeasibility in partition.hpp).
     //
     // Phase 3, verdict on D: when the estimate accepted a placement that D does not (a tie
     // within the estimate's accuracy), phases 1 and 2 run again from the greedy placement on
@@ -1451,6 +1790,7 @@ private:
         const std::vector<int> greedy = L_;
         int moves = 0;
         bool fallback = false;
+        wevals_ = 0;
         const double v = repair(L_, false, &moves, &fallback);
         // Phase 3: the verdict on D. A placement the estimate accepts but D does not (a tie
         // within the estimate's accuracy) is searched again on D itself, from the greedy one.
@@ -1495,6 +1835,7 @@ private:
                 }
                 return vv;
             };
+            std::vector<std::vector<int>> centers;  // phase 2d's starting placements
             // Phase 2a: the raw-path density (additive) surrogate.
             const std::vector<double> F = m_.cumulative_path();
             std::vector<double> density(static_cast<std::size_t>(N_) + 1, 0.0);
@@ -1507,6 +1848,7 @@ private:
                 for (const auto& [min_len, rho] : density_options)
                     if (!ok && min_len * (n + 1) <= N_) ok = construct_density(density, rho, min_len, n, built);
                 if (!ok || consider(built) <= 0.0) break;
+                centers.push_back(built);
                 measure(built, on_d);  // rescale the surrogate to this placement's D
                 for (int s = 0; s + 1 < static_cast<int>(built.size()); ++s) {
                     double f = 0.0;
@@ -1519,6 +1861,7 @@ private:
             std::vector<double> correction(static_cast<std::size_t>(N_) + 1, 1.0);
             for (int round = 0; round < 6 && best_v > 0.0; ++round) {
                 if (!construct_chord(correction, n, built) || consider(built) <= 0.0) break;
+                centers.push_back(built);
                 measure(built, on_d);
                 for (int s = 0; s + 1 < static_cast<int>(built.size()); ++s) {
                     const double c = surrogate(correction, built[s], built[s + 1]);
@@ -1531,6 +1874,21 @@ private:
                 int mv = 0;
                 const double vv = local_program(best, best_v, &mv, on_d);
                 if (vv < best_v) {
+                    best_v = vv;
+                    best_moves += mv;
+                    fallback = true;
+                }
+            }
+            // Phase 2d: the exact program on the four-knot model around the best placement,
+            // then around those 2a and 2b built.
+            centers.insert(centers.begin(), best);
+            for (const std::vector<int>& center : centers) {
+                if (!(best_v > 0.0)) break;
+                int mv = 0;
+                std::vector<int> found = best;
+                const double vv = window_program(center, found, best_v, &mv, on_d);
+                if (vv < best_v) {
+                    best = found;
                     best_v = vv;
                     best_moves += mv;
                     fallback = true;
@@ -1662,6 +2020,186 @@ private:
             if (!improved) break;
         }
         return v;
+    }
+
+    // Phase 2d (see final_pass). Segment s of Catmull-Rom (and linear) curves depends on
+    // knots s − 1 … s + 2 only; a natural spline's on every knot, but a knot's influence on
+    // the second derivatives decays by about 2 − √3 per knot. The model (Measure::freeze,
+    // Measure::local_distance): D_s from knots s − 1 … s + 2 — exact for Catmull-Rom, for the
+    // natural spline with knots s − 2 and s + 3 and their second derivatives held where they
+    // are — with the per-joint totals T_j held, plus a per-segment correction that makes it
+    // equal to the measured D at the placement it is built around. Every inner knot may move
+    // by up to `reach` frames. C1/C2 compare neighbouring segments only, and whether the pair
+    // (t, t + 1) must rise or fall is fixed by their shared knot (before k_h: rise), so a
+    // program over the offsets of three consecutive knots decides feasibility on the model
+    // exactly: with knots t … t + 2 placed, what can still follow depends on D_t alone, and
+    // monotonically (a smaller D_t leaves more room when the next pair must rise, a larger one
+    // when it must fall), so each state keeps only its best D_t; O(m·(2·reach + 1)^4) per
+    // program. When the model allows C1/C2 the placement is taken with the largest margin of
+    // 0.2%, 0.05%, 0 that works; when it does not, the placement whose worst pair is least
+    // reversed (the largest ratio ρ < 1 that the program meets, by bisection from the
+    // placement's own). The placement is measured, the model rebuilt around it and solved
+    // again — a fixed-point iteration, since holding T_j and the far knots is exact only at
+    // the model's own placement — for at most 6 rounds per reach (2, then 3), stopping after
+    // two rounds without a lower V, on a placement seen before, or when the final pass has
+    // evaluated kWindowBudget model segments. The placement of least V is kept. Runs only
+    // where phases 1–2c failed (dense counts), from the best placement and then from every
+    // placement programs 2a and 2b built (after their descent): a window of ±3 frames cannot
+    // move a knot from one end of the interval to the other, and those placements spread the
+    // knots differently. On the shared clips the best placement alone left 7 of the 14 cases
+    // phase 2d runs on, with the last placements of 2a and 2b 4, with all of them 1.
+    double window_program(const std::vector<int>& center, std::vector<int>& L, double v, int* moves, bool on_d) {
+        std::vector<int> cur = center;
+        for (int reach : {2, 3}) {
+            std::vector<std::vector<int>> visited{cur};
+            int idle = 0;  // rounds in a row without a lower V
+            for (int round = 0; round < 6 && v > 0.0 && idle < 2; ++round) {
+                std::vector<int> trial;
+                if (wevals_ >= kWindowBudget || !window_round(cur, reach, on_d, trial)) break;
+                // A placement seen before: the walk cycles (each round is deterministic).
+                if (std::find(visited.begin(), visited.end(), trial) != visited.end()) break;
+                visited.push_back(trial);
+                measure(trial, on_d);
+                const double tv = violation(D_, segment_of(trial, kh_));
+                ++idle;
+                if (tv < v) {
+                    idle = 0;
+                    v = tv;
+                    L = trial;
+                    ++*moves;
+                }
+                cur = trial;
+            }
+            if (v <= 0.0) break;
+            cur = center;
+        }
+        return v;
+    }
+
+    // One program of phase 2d around `L`; false when the model allows no placement other
+    // than L itself (or none at all).
+    bool window_round(const std::vector<int>& L, int R, bool on_d, std::vector<int>& out) {
+        const int m = static_cast<int>(L.size()) - 1, O = 2 * R + 1, O2 = O * O, S = O2 * O;
+        if (m < 2 || !m_.freeze(L)) return false;
+        measure(L, on_d);
+        const std::vector<double> D0 = D_;
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        // Offsets: knot i at L_i + d, keys fixed; virtual knots −1 and m + 1 at offset 0.
+        auto allowed = [&](int i, int d) {
+            if (i <= 0 || i >= m) return d == 0;
+            const int to = L[i] + d;
+            return to >= 1 && to <= N_ - 1;
+        };
+        auto pos = [&](int i, int d) { return (i < 0 || i > m) ? -1 : L[i] + d; };
+        // model(s, a, b, c, e): D_s with knots s − 1 … s + 2 at offsets a … e, memoized.
+        wcost_.assign(static_cast<std::size_t>(m) * O2 * O2, nan);
+        auto raw = [&](int s, int a, int b, int c, int e) {
+            // Knots s − 2 and s + 3 stay where they are in L (moved aside when a neighbour's
+            // offset passes them: only the model's far knots, never a placement).
+            int x[6] = {-1, pos(s - 1, a), pos(s, b), pos(s + 1, c), pos(s + 2, e), -1};
+            if (s - 2 >= 0) x[0] = s - 2 == 0 ? 0 : std::min(L[s - 2], x[1] - 1);
+            if (s + 3 <= m) x[5] = s + 3 == m ? N_ : std::max(L[s + 3], x[4] + 1);
+            return m_.local_distance(x, s, m);
+        };
+        wcorr_.assign(static_cast<std::size_t>(m), 0.0);
+        for (int s = 0; s < m; ++s) wcorr_[s] = D0[s] - raw(s, 0, 0, 0, 0);
+        auto model = [&](int s, int a, int b, int c, int e) {
+            double& slot = wcost_[static_cast<std::size_t>(s) * O2 * O2 + (((a + R) * O + (b + R)) * O + (c + R)) * O + (e + R)];
+            if (std::isnan(slot)) {
+                slot = raw(s, a, b, c, e) + wcorr_[s];
+                ++wevals_;
+            }
+            return slot;
+        };
+        auto enc = [&](int a, int b, int c) { return ((a + R) * O + (b + R)) * O + (c + R); };
+        // The program for margin ρ: true when the model allows a placement (into `out`).
+        auto solve = [&](double rho) {
+            // Layer t: states (d_t, d_{t+1}, d_{t+2}) holding the best D_t and the offset of
+            // knot t − 1 it came from.
+            wval_.assign(static_cast<std::size_t>(m) * S, nan);
+            wpar_.assign(static_cast<std::size_t>(m) * S, 0);
+            for (int b = -R; b <= R; ++b)
+                for (int c = -R; c <= R; ++c) {
+                    if (!allowed(1, b) || !allowed(2, c)) continue;
+                    if (!(pos(1, b) > 0) || (2 <= m && !(pos(2, c) > pos(1, b)))) continue;
+                    wval_[enc(0, b, c)] = model(0, 0, 0, b, c);
+                }
+            bool any = true;
+            for (int t = 0; t + 1 < m && any; ++t) {
+                any = false;
+                const double* val = &wval_[static_cast<std::size_t>(t) * S];
+                double* nval = &wval_[static_cast<std::size_t>(t + 1) * S];
+                signed char* npar = &wpar_[static_cast<std::size_t>(t + 1) * S];
+                for (int st = 0; st < S; ++st) {
+                    const double dt = val[st];
+                    if (std::isnan(dt)) continue;
+                    const int a = st / O2 - R, b = st / O % O - R, c = st % O - R;
+                    const bool rising = pos(t + 1, b) < kh_;  // pair (t, t + 1) left of the peak
+                    for (int e = -R; e <= R; ++e) {
+                        if (!allowed(t + 3, e)) continue;
+                        if (t + 3 <= m && !(pos(t + 3, e) > pos(t + 2, c))) continue;
+                        const double dn = model(t + 1, a, b, c, e);
+                        if (rising ? !(dn >= rho * dt) : !(dt >= rho * dn)) continue;
+                        // The next pair (t + 1, t + 2): before k_h a smaller D_{t+1} is better.
+                        const int ns = enc(b, c, e);
+                        const bool want_small = pos(t + 2, c) < kh_;
+                        const double old = nval[ns];
+                        if (std::isnan(old) || (want_small ? dn < old : dn > old)) {
+                            nval[ns] = dn;
+                            npar[ns] = static_cast<signed char>(a);
+                            any = true;
+                        }
+                    }
+                }
+            }
+            if (!any) return false;
+            // Any state of the last layer (knots m − 1, m, m + 1): the one nearest to L.
+            int best = -1, best_dist = std::numeric_limits<int>::max();
+            for (int a = -R; a <= R; ++a) {
+                const int st = enc(a, 0, 0);
+                if (!std::isnan(wval_[static_cast<std::size_t>(m - 1) * S + st]) && std::abs(a) < best_dist) {
+                    best_dist = std::abs(a);
+                    best = st;
+                }
+            }
+            if (best < 0) return false;
+            out = L;
+            for (int t = m - 1, st = best; t >= 0; --t) {
+                const int a = st / O2 - R, b = st / O % O - R, c = st % O - R;
+                out[t] = L[t] + a;
+                if (t + 1 <= m) out[t + 1] = L[t + 1] + b;
+                if (t + 2 <= m) out[t + 2] = L[t + 2] + c;
+                if (t > 0) st = enc(wpar_[static_cast<std::size_t>(t) * S + st], a, b);
+            }
+            return true;
+        };
+        // Feasible at all (ρ = 1)? Then with the largest margin that works.
+        if (solve(1.0)) {
+            const std::vector<int> feasible = out;
+            for (double rho : {1.002, 1.0005})
+                if (solve(rho)) return out != L;
+            out = feasible;
+            return out != L;
+        }
+        // Infeasible on the model within reach: the placement whose worst reversed pair is
+        // least (the largest ρ < 1 that works, by bisection from L's own worst ratio, which L
+        // meets), from which the next round is built: a walk toward feasibility, not a verdict.
+        double lo = 1.0, hi = 1.0;
+        for (int t = 0; t + 1 < m; ++t) {
+            const double x = L[t + 1] < kh_ ? D0[t + 1] : D0[t], y = L[t + 1] < kh_ ? D0[t] : D0[t + 1];
+            if (y > 0.0) lo = std::min(lo, x / y);
+        }
+        lo *= 1.0 - 1e-9;
+        if (!solve(lo)) return false;
+        for (int it = 0; it < 8; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            if (solve(mid))
+                lo = mid;
+            else
+                hi = mid;
+        }
+        solve(lo);
+        return out != L;
     }
 
     void measure(const std::vector<int>& L, bool on_d) {
@@ -1857,6 +2395,15 @@ private:
     // Phase 2's work buffers.
     std::vector<double> cost_, left_, right_;
     std::vector<int> lpar_, rpar_;
+    // Phase 2d's work: model segments evaluated in this final pass, and the budget (a round
+    // starts only below it, so a final pass evaluates at most the budget plus one round's
+    // m·(2·reach + 1)^4; each round also runs at most 13 programs on the segments it
+    // evaluated). On the shared clips the passes that reach phase 2d evaluate 5e3–8e5.
+    static constexpr long kWindowBudget = 1500000;
+    long wevals_ = 0;
+    // Phase 2d's work buffers.
+    std::vector<double> wcost_, wcorr_, wval_;
+    std::vector<signed char> wpar_;
 };
 
 // ---------------------------------------------------------------------------------------

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <string>
 #include <vector>
 
 using namespace monaca;
@@ -285,6 +286,55 @@ TEST_CASE("the final pass restores C2 when the greedy steps leave it broken") {
         CHECK(r.final_moves <= N * (r.count + 1) * 7);  // bounded: phase 1 plus 6 fallback descents
     }
     MESSAGE("counts the final pass had to fix: " << fixed_by_pass);
+}
+
+TEST_CASE("dense counts on capture-like motion: C1/C2 or a documented reason, deterministic") {
+    // The shape of the shared clips' hard cases (issue 4): a 60 fps capture resampled to
+    // 120 fps (frame steps in equal pairs), small jitter, a speed that rises and falls, and
+    // ends that slow almost to rest; counts up to koma 1 at 24 fps (about N/5), where the final
+    // pass needs its constructive phases (2a–2c here; the cases that need 2d are the shared
+    // clips' in tests/python/test_partition_mocap.py: no synthetic motion tried needed it).
+    const int N = 150, J = 4;
+    Positions2D p(N + 1, J);
+    for (int j = 0; j < J; ++j) {
+        Vec2 at(0.1 * j, 0.0), prev = at;
+        for (int k = 0; k <= N; k += 2) {
+            const double u = static_cast<double>(k) / N;
+            const double speed = 0.004 + 0.02 * std::exp(-std::pow((u - 0.35) / 0.2, 2)) * (1.0 + 0.3 * j);
+            const double jitter = 0.25 * std::sin(12.9898 * k + 78.233 * j);  // deterministic noise
+            const double angle = 2.0 * u + 0.5 * j + 0.3 * jitter;
+            const double rest = std::min(1.0, std::min(k, N - k) / 6.0);  // nearly still ends
+            at += rest * speed * (1.0 + jitter) * Vec2(std::cos(angle), std::sin(angle));
+            p.at(k, j) = at;
+            if (k > 0) p.at(k - 1, j) = 0.5 * (prev + at);  // the resampled in-between frame
+            prev = at;
+        }
+    }
+    for (CurveType type : {CurveType::NaturalCubic, CurveType::CatmullRom, CurveType::Linear}) {
+        InbetweenSettings s;
+        s.curve = type;
+        const int top = N / 5 - 1;
+        const std::vector<InbetweenResult> rs = partition_tsume_sequence(p, top, s);
+        const std::vector<InbetweenResult> again = partition_tsume_sequence(p, top, s);
+        int not_found = 0, fallback = 0;
+        for (const InbetweenResult& r : rs) {
+            CAPTURE(to_string(type));
+            CAPTURE(r.count);
+            CHECK(strictly_increasing_inside(r.frames, N));
+            CHECK(r.frames == again[static_cast<std::size_t>(r.count - 1)].frames);
+            CHECK(r.distances == segment_distances(p, r.frames, type));
+            bool c1 = false, c2 = false;
+            CHECK(spacing_conditions(r.distances, r.fastest_segment, &c1, &c2) == (r.c1 && r.c2));
+            CHECK((r.c1 && r.c2) == (r.infeasible == Infeasibility::None));
+            if (r.infeasible == Infeasibility::NotFound) {
+                ++not_found;
+                CHECK(static_cast<double>(N) / (r.count + 1) < 8.0);  // as the mocap test
+            }
+            if (r.fallback) ++fallback;
+        }
+        MESSAGE(std::string(to_string(type)) << ": " << fallback << " of " << top << " counts needed a constructive phase, "
+                                << not_found << " not found");
+    }
 }
 
 TEST_CASE("automatic count: DTW threshold, cap and monotonicity") {

@@ -15,8 +15,21 @@ length at 24 fps (every output frame a drawing, the densest koma), the tsume res
   segment_distances of the chosen frames;
 * meets C1 and C2, or reports why not, and only for a documented reason: ``no_freedom``
   (n = N − 1) or ``not_found`` in a dense placement (fewer than DENSE_FRAMES frames per
-  segment; measured: 14 of the 1753 cases end not_found, all at 5.1–6.5 frames per segment,
-  in two intervals described in partition.hpp (Infeasibility)).
+  segment; measured: 1 of the 1753 cases ends not_found — 14 before the final pass's phase
+  2d — 002_08.bvh [1224, 1498] at n = 53, 5.07 frames per segment, described in
+  partition.hpp (Infeasibility)).
+
+How far the final pass moved points (issue 4; ``final_shift`` = Σ_i |L_i − L_i(greedy)| in
+frames, over the 1753 cases): 569 cases (32%) needed no move; median 7 frames, 75th
+percentile 47, 90th 122, 99th 497, maximum 1544; per in-between a median of 0.75 frames, 95th
+percentile 11, maximum 45. By bins: 0: 569, 1: 64, 2: 48, 3–4: 85, 5–9: 163, 10–19: 177,
+20–49: 222, 50–99: 200, 100–999: 222, ≥ 1000: 3. The large moves are the 540 cases whose
+placement came from a constructive phase (``fallback``: placed anew, not nudged): median 83
+frames, maximum 1544 (dataset-2_walk_normal_001.bvh [0, 381], n = 48), per in-between
+median 4.3, maximum 45 (002_08.bvh [1224, 1498], n = 10). The 1213 cases that the descent
+alone repaired moved a median of 1 frame (90th percentile 20, maximum 85; per in-between
+median 0.14, maximum 5.7). Phase 2d changed only the 14 cases it ran on; the 13 it solved
+moved 0–505 frames in all (median 88, at most 11 per in-between).
 
 Even spacing is within 10% where whole frames allow it (``even_resolution``), and the
 automatic count respects the slots and the DTW threshold.

@@ -156,19 +156,22 @@ double rebuild_error(const Positions2D& interval, const std::vector<int>& frames
 
 /// Why conditions C1/C2 (tsume) could not be met.
 ///
-/// NotFound on the shared clips (14 of the 1753 (interval, n) cases of the mocap test, from
-/// 35 before phases 2b/2c of the final pass): all at 5.1–6.5 frames per segment (koma 1 at
-/// 24 fps from 120 fps), in two intervals — 05_02.bvh [95, 219] for n = 19–23, where the
-/// motion speeds up into the end key (the last one-frame segment already carries 0.6/m of D,
-/// so every segment on that side must carry at least that) and the left side has a speed
-/// spike every ~7 frames, and 002_08.bvh [1224, 1498] for n = 45–53 (a 60 fps capture
-/// resampled: frame-pair steps of equal length, a nearly flat speed over 200 frames, two
-/// nearly still end frames whose spline overshoots). There the unimodal placements are a very
-/// small set: neighbouring segments must differ by less than one frame's share, and the
-/// best placements found leave one or two pairs reversed by 0.1–1% of D. They are not proven
-/// infeasible (a random search outside the library finds a placement for some counts: the
-/// search here is bounded — descent, two surrogate programs, a linearized local program —
-/// not exhaustive), so they are reported, never hidden.
+/// NotFound on the shared clips (mocap test, default settings: natural cubic): 1 of the 1753
+/// (interval, n) cases — 35 before phases 2b/2c of the final pass, 14 before phase 2d (an
+/// exact program on a four-knot model of D, partition.cpp). It is 002_08.bvh [1224, 1498] at
+/// n = 53, the interval's maximum (5.07 frames per segment; koma 1 at 24 fps from 120 fps): a
+/// 60 fps capture resampled, so frame steps come in pairs of equal length, with a nearly flat
+/// speed over 200 frames and two nearly still end frames whose spline overshoots. At that
+/// count both ends are packed with one-frame segments whose D the motion fixes; the best
+/// placement found leaves four pairs reversed, by 0.01%, 0.1%, 2.2% and 3.6% (the last two
+/// near the end key: frames 243–254 and 267–269). It is not proven infeasible: phase 2d is
+/// exact only on its model and only within ±3 frames of the placements it starts from. (An
+/// annealing on D itself, 90 s and about 3e5 placements per count from an earlier version's
+/// best, found none for n = 50–53, including the three that phase 2d now meets: a weak test.)
+/// The other 13 — 05_02.bvh [95, 219] n = 19–23 (the motion speeds up into the end key) and
+/// 002_08.bvh n = 45–52 — are now met. Under Catmull-Rom (the conversion's default) the same
+/// clips give 3 NotFound (05_02.bvh n = 22, 23 and 002_08.bvh n = 53), 8 before phase 2d.
+/// Reported, never hidden.
 enum class Infeasibility {
     None,        ///< They hold.
     NoFreedom,   ///< n = N − 1: every frame is chosen, so the D are fixed by the motion.
