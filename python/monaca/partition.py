@@ -35,8 +35,9 @@ same):
   maximum outward alternating sides, goes to the Eq. (2) argmax of weighted linear distances
   to its neighbours among frames that keep the spacing "not extreme" (local C2 and adjacent
   ratios ≤ ``max_adjacent_ratio``).
-* **Final pass (guarantee).** V = the total C2 violation (C2 implies C1). Phase 1 is a
-  descent on the true D: for each violated pair, push their shared boundary toward the key,
+* **Final pass (guarantee).** V = the total C2 violation (C2 implies C1). The searches
+  compare an estimate of D (single precision, fixed panels; within about 1e-5), every
+  reported D and the verdict are the true D. Phase 1 is a descent: for each violated pair, push their shared boundary toward the key,
   or shift the whole block of chosen frames between the pair and the maximum segment by one
   frame (one frame passes between the maximum and the pair: the moves "shifting several
   boundaries at once"); when none lowers V, every chosen frame's ±1 push and the block
@@ -44,10 +45,15 @@ same):
   dynamic program places the frames so that an additive surrogate of D (per-step weighted
   raw path) is exactly unimodal at k_h's segment — preferring segments of ≥ 3 frames and a
   5% margin — the descent runs from there, and the surrogate is rescaled to the true D per
-  segment for up to 6 rounds. Every descent takes at most N·(n + 1) moves. ``infeasible``:
-  ``"none"`` (C1 and C2 hold), ``"no_freedom"`` (n = N − 1: every frame is chosen, D is the
-  motion's) or ``"not_found"`` (search exhausted; on the shared clips this happens only in
-  dense placements, < 8 frames per segment).
+  segment for up to 6 rounds; then a chord surrogate the same way (2b), a program over
+  each knot's ±2 frames on measured single-knot moves (2c), and an exact program on a
+  four-knot model of D (segment s from knots s − 1 … s + 2 with the per-joint totals
+  frozen; ±2 then ±3 frames, rebuilt around each placement found) from the best placement
+  and from those 2a and 2b built (2d). Every descent takes at most N·(n + 1) moves and
+  phase 2d has a fixed budget of model evaluations. ``infeasible``: ``"none"`` (C1 and C2
+  hold), ``"no_freedom"`` (n = N − 1: every frame is chosen, D is the motion's) or
+  ``"not_found"`` (search exhausted; on the shared clips once in 1753 cases: 002_08.bvh
+  [1224, 1498] at n = 53, 5.1 frames per segment, not proven infeasible).
 * **Even spacing (kin-tou-wari).** Equal quantiles of the raw-path surrogate, corrected five
   times by the true D, then polished by one-frame moves (single boundaries, then blocks);
   ``even_ok`` says whether ``max D <= (1 + even_tolerance) min D`` and ``even_resolution``
