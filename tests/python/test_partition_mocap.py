@@ -17,7 +17,8 @@ length at 24 fps (every output frame a drawing, the densest koma), the tsume res
   (n = N − 1) or ``not_found`` in a dense placement (fewer than DENSE_FRAMES frames per
   segment; measured: 1 of the 1753 cases ends not_found — 14 before the final pass's phase
   2d — 002_08.bvh [1224, 1498] at n = 53, 5.07 frames per segment, described in
-  partition.hpp (Infeasibility)).
+  partition.hpp (Infeasibility); with centripetal Catmull-Rom, the conversion's default
+  curve, 3 cases: 05_02.bvh [95, 219] at n = 22, 23 and the same 002_08 case).
 
 How far the final pass moved points (issue 4; ``final_shift`` = Σ_i |L_i − L_i(greedy)| in
 frames, over the 1753 cases): 569 cases (32%) needed no move; median 7 frames, 75th
@@ -113,30 +114,35 @@ def intervals(path: Path):
 
 
 @lru_cache(maxsize=None)
-def sequence(path: str, a: int, b: int):
+def sequence(path: str, a: int, b: int, curve: str = "natural_cubic"):
     """The tsume results for n = 1 … max_count(N) of interval [a, b] of the clip (default
-    settings): element n − 1 is partition_tsume(iv, n) (PARTITION(n) builds on n − 1)."""
+    settings but the curve): element n − 1 is partition_tsume(iv, n) (PARTITION(n) builds on
+    n − 1)."""
     for a_, b_, iv, W in _intervals(path):
         if (a_, b_) == (a, b):
-            return tuple(P.partition_tsume_sequence(iv, max_count(b - a), weights=W))
+            return tuple(P.partition_tsume_sequence(iv, max_count(b - a), P.InbetweenSettings(curve=curve),
+                                                    weights=W))
     raise KeyError((a, b))
 
 
-def test_tsume_conditions_on_every_interval_and_count(mocap_clip: Path):
+# The core's InbetweenSettings default (natural cubic) and the conversion's default curve
+# (centripetal Catmull-Rom, settings "inbetweens.curve"): the guarantee is asserted for both.
+@pytest.mark.parametrize("curve", ["natural_cubic", "catmull_rom"])
+def test_tsume_conditions_on_every_interval_and_count(mocap_clip: Path, curve: str):
     cases = 0
     for a, b, iv, W in intervals(mocap_clip):
         N = b - a
         if N < 2:
             continue
-        results = sequence(str(mocap_clip), a, b)
+        results = sequence(str(mocap_clip), a, b, curve)
         for n, r in enumerate(results, start=1):
-            where = f"{mocap_clip.name} [{a}, {b}] n={n}"
+            where = f"{mocap_clip.name} [{a}, {b}] n={n} {curve}"
             cases += 1
             f = r.frames
             assert r.count == n and len(f) == n + 2, where
             assert f[0] == 0 and f[-1] == N and np.all(np.diff(f) > 0), where
             assert abs(r.distances.sum() - 1.0) < 1e-9, where
-            np.testing.assert_allclose(r.distances, P.segment_distances(iv, f, weights=W), atol=1e-12)
+            np.testing.assert_allclose(r.distances, P.segment_distances(iv, f, curve, weights=W), atol=1e-12)
             sh = r.fastest_segment
             assert f[sh] < r.fastest_frame <= f[sh + 1], where
             assert (r.c1, r.c2) == P.spacing_conditions(r.distances, sh), where
