@@ -113,8 +113,12 @@ void bind_pipeline(py::module_& m) {
     m.def("normalize_settings", [](const std::string& text) {
         return settings_to_json(settings_from_json(Json::parse(text, "settings"))).dump(2);
     }, py::arg("settings_json"), "Validates settings JSON; returns every setting with its value.");
-    m.def("convert", [](const Motion& motion, const std::string& settings_json, const std::string& source_path,
+    m.def("convert", [](const py::object& motion_obj, const std::string& settings_json, const std::string& source_path,
                         int threads) {
+        if (!py::isinstance<Motion>(motion_obj))
+            throw py::type_error("convert: motion must be a monaca.Motion, got " +
+                                 std::string(py::str(py::type::of(motion_obj).attr("__name__"))));
+        const Motion& motion = motion_obj.cast<const Motion&>();
         ConversionResult r;
         {
             py::gil_scoped_release release;
@@ -125,7 +129,11 @@ void bind_pipeline(py::module_& m) {
         out["schedule"] = format_schedule(r.schedule);
         out["motion"] = std::move(r.motion);
         out["drawings"] = std::move(r.drawings);
-        out["working"] = std::move(r.analysis.working);
+        // The working motion: the caller's own object when it already was at the working rate.
+        if (r.analysis.working_is_input)
+            out["working"] = motion_obj;
+        else
+            out["working"] = std::move(r.analysis.working);
         out["analysis"] = analysis_dict(r.analysis);
         return out;
     }, py::arg("motion"), py::arg("settings_json") = "{}", py::arg("source_path") = "", py::arg("threads") = 0);

@@ -123,8 +123,11 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
             throw InputError(os.str());
         }
     }
-    an.working = std::abs(input.fps() - settings.working_fps) < 1e-9 ? input : resample(input, settings.working_fps);
-    const Motion& m = an.working;
+    // A source already at the working rate is used in place, not copied (an hour of a
+    // 31-joint capture is 0.4 GB of rotations).
+    an.working_is_input = std::abs(input.fps() - settings.working_fps) < 1e-9;
+    if (!an.working_is_input) an.working = resample(input, settings.working_fps);
+    const Motion& m = an.working_is_input ? input : an.working;
     const double fps = m.fps();
     const int F = m.num_frames();
     lap("working rate");

@@ -27,7 +27,10 @@ struct StageTime {
 
 /// The intermediate results, for hosts that show them (speed graph, contacts, triangles).
 struct Analysis {
-    Motion working;                     ///< the source at the working rate
+    /// The source resampled to the working rate; empty when the source already is at that
+    /// rate (working_is_input), which is then the working motion itself (not copied).
+    Motion working;
+    bool working_is_input = false;
     Positions world;                    ///< its world positions
     double height = 0.0;                ///< H
     RoleMap roles;
