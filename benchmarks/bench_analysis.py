@@ -20,8 +20,10 @@ it (each through the public Python API, the work in C++):
 Cases: the longest shared clip (most frames at 120 fps), then 1k, 10k and 100k frames made by
 concatenating it forward and backward at 120 fps (no seams: the speed profile is the clip's,
 repeated; the synthetic clip when the captures are absent). Each row is the median of the
-runs (fewer for the long cases); the exponent b of t ∝ F^b between 10k and 100k is printed
-for the total and for each stage. Nothing is asserted.
+runs (5 by default, at every length: one slow run on a shared machine must not decide the
+growth); the exponent b of t ∝ F^b between 10k and 100k is printed for the
+total and for each stage, from the wall-time medians and from the process CPU-time medians
+(the machine is shared: wall time includes waiting for a core). Nothing is asserted.
 """
 
 from __future__ import annotations
@@ -75,39 +77,46 @@ def analyse(motion):
 
 
 def stage_times(motion, repeat: int):
-    """Median time of each stage (inputs of a stage computed once, outside its timing)."""
-    t = {}
-    t["resample"] = measure(lambda: at_working_rate(motion), repeat=repeat).median \
-        if abs(motion.fps - WORKING_FPS) > 1e-9 else float("nan")
+    """Median wall time of each stage (inputs of a stage computed once, outside its timing),
+    and the median CPU time of the process over each."""
+    t, cpu = {}, {}
+
+    def run(stage, stmt):
+        r = measure(stmt, repeat=repeat)
+        t[stage], cpu[stage] = r.median, r.cpu
+
+    if abs(motion.fps - WORKING_FPS) > 1e-9:
+        run("resample", lambda: at_working_rate(motion))
+    else:
+        t["resample"] = cpu["resample"] = float("nan")
     m = at_working_rate(motion)
-    t["FK"] = measure(lambda: m.world_positions(), repeat=repeat).median
+    run("FK", lambda: m.world_positions())
     P3 = np.asarray(m.world_positions())
-    t["H + roles"] = measure(lambda: (monaca.character_height(P3), monaca.detect_roles(m)), repeat=repeat).median
+    run("H + roles", lambda: (monaca.character_height(P3), monaca.detect_roles(m)))
     H = monaca.character_height(P3)
     roles = monaca.detect_roles(m)
-    t["speed"] = measure(lambda: A.speed_distribution(P3, m.fps), repeat=repeat).median
+    run("speed", lambda: A.speed_distribution(P3, m.fps))
     speed = A.speed_distribution(P3, m.fps)
-    t["key poses"] = measure(lambda: A.select_keyposes_from_speed(speed, m.fps), repeat=repeat).median
+    run("key poses", lambda: A.select_keyposes_from_speed(speed, m.fps))
     kp = A.select_keyposes_from_speed(speed, m.fps)
     first = int(kp.first_usable_frame)
     feet = [roles["left_ankle"], roles["right_ankle"]]
-    t["contacts"] = measure(lambda: A.foot_contacts(P3, m.fps, feet, height=H, first_usable_frame=first),
-                            repeat=repeat).median
+    run("contacts", lambda: A.foot_contacts(P3, m.fps, feet, height=H, first_usable_frame=first))
     keys = [int(k) for k in kp.keyposes]
     keys[0] = 0
-    t["cuts"] = measure(lambda: V.plan_cuts(P3, roles, kp.speed, keys, m.fps, H), repeat=repeat).median
+    run("cuts", lambda: V.plan_cuts(P3, roles, kp.speed, keys, m.fps, H))
     plan = V.plan_cuts(P3, roles, kp.speed, keys, m.fps, H)
-    t["projection"] = measure(lambda: [V.project(P3[c.frames[0] : c.frames[1] + 1], c.camera, H)
-                                       for c in plan.cuts], repeat=repeat).median
-    t["total"] = measure(lambda: analyse(motion), repeat=repeat).median
+    run("projection", lambda: [V.project(P3[c.frames[0] : c.frames[1] + 1], c.camera, H)
+                               for c in plan.cuts])
+    run("total", lambda: analyse(motion))
     info = {"frames": m.num_frames, "joints": m.num_joints, "keys": len(kp.keyposes), "cuts": len(plan.cuts)}
-    return t, info
+    return t, cpu, info
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="stop at 10k frames")
-    ap.add_argument("--repeat", type=int, default=5, help="runs per measurement (default 5; 3 at 10k, 1 at 100k)")
+    ap.add_argument("--repeat", type=int, default=5, help="runs per measurement (default 5, at every length)")
     args = ap.parse_args(argv)
     start_note = load_note()
 
@@ -121,33 +130,33 @@ def main(argv=None) -> int:
 
     cases = [(f"{name} ({clip.num_frames} frames at {clip.fps:g} fps)", clip, args.repeat)]
     for L in [1000, 10_000] + ([] if args.quick else [100_000]):
-        cases.append((f"{L // 1000}k frames (concatenated)", concatenated(clip120, L, start),
-                      args.repeat if L <= 1000 else (3 if L <= 10_000 else 1)))
+        cases.append((f"{L // 1000}k frames (concatenated)", concatenated(clip120, L, start), args.repeat))
 
     rows, totals = [], {}
     for label, motion, rep in cases:
         print(f"bench_analysis: {label} ...", file=sys.stderr, flush=True)
-        t, info = stage_times(motion, rep)
-        totals[label] = (info["frames"], t)
+        t, cpu, info = stage_times(motion, rep)
+        totals[label] = (info["frames"], t, cpu)
         per_kf = t["total"] / info["frames"] * 1e3
         rows.append([label, info["frames"], info["joints"], info["keys"], info["cuts"],
                      *[fmt_time(t[s]) for s in STAGES], fmt_time(t["total"]), f"{per_kf * 1e3:.3g} µs"])
 
     print("## Motion analysis (issue 3): speed, key poses, contacts, views and cuts\n")
     print(f"{versions()}; at start: {start_note}; at the end: {load_note()}.\n")
-    print("Medians of repeated runs in one process (1 run at 100k). `total` times the whole sequence as one "
+    print(f"Medians of {args.repeat} runs in one process. `total` times the whole sequence as one "
           "call; the stages are timed one by one on the previous stage's output.\n")
     print(markdown_table(["case", "frames", "joints", "keys", "cuts", *STAGES, "total", "per frame"], rows))
     print()
     long = [v for k, v in totals.items() if "concatenated" in k]
     if len(long) >= 2:
-        (n1, t1), (n2, t2) = long[-2], long[-1]
-        # (a stage that did not run, like resampling at 120 fps, is NaN, and NaN > 0 is False)
-        parts = ", ".join(f"{s} {growth_exponent(n1, t1[s], n2, t2[s]):.2f}"
-                          for s in STAGES if t1[s] > 0 and t2[s] > 0)
-        b = growth_exponent(n1, t1["total"], n2, t2["total"])
-        print(f"Growth from {n1} to {n2} frames: total b = {b:.3f} ({'linear' if b <= 1.1 else 'NOT linear'}, "
-              f"target ≤ 1.1); per stage: {parts}.")
+        (n1, t1, c1), (n2, t2, c2) = long[-2], long[-1]
+        for what, x1, x2 in (("wall time", t1, t2), ("CPU time", c1, c2)):
+            # (a stage that did not run, like resampling at 120 fps, is NaN, and NaN > 0 is False)
+            parts = ", ".join(f"{s} {growth_exponent(n1, x1[s], n2, x2[s]):.2f}"
+                              for s in STAGES if x1[s] > 0 and x2[s] > 0)
+            b = growth_exponent(n1, x1["total"], n2, x2["total"])
+            print(f"Growth from {n1} to {n2} frames ({what}): total b = {b:.3f} "
+                  f"({'linear' if b <= 1.1 else 'NOT linear'}, target ≤ 1.1); per stage: {parts}.\n")
     return 0
 
 

@@ -186,12 +186,13 @@ void bind_analysis(py::module_& m) {
         [](const py::object& positions) {
             JointScalars d;
             if (positions_dim(positions) == 3) {
-                Positions p = monaca_py::frames_joints_from_numpy<Positions>(positions, 3, "positions");
+                const auto arg = monaca_py::frames_joints_arg<Positions>(positions, 3, "positions");
+                const Positions& p = arg.get();
                 py::gil_scoped_release release;
                 d = joint_displacements(p);
             } else {
-                Positions2D p =
-                    monaca_py::frames_joints_from_numpy<Positions2D>(positions, 2, "positions");
+                const auto arg = monaca_py::frames_joints_arg<Positions2D>(positions, 2, "positions");
+                const Positions2D& p = arg.get();
                 py::gil_scoped_release release;
                 d = joint_displacements(p);
             }
@@ -207,12 +208,13 @@ void bind_analysis(py::module_& m) {
         [](const py::object& positions, double fps) {
             std::vector<double> s;
             if (positions_dim(positions) == 3) {
-                Positions p = monaca_py::frames_joints_from_numpy<Positions>(positions, 3, "positions");
+                const auto arg = monaca_py::frames_joints_arg<Positions>(positions, 3, "positions");
+                const Positions& p = arg.get();
                 py::gil_scoped_release release;
                 s = speed_distribution(p, fps);
             } else {
-                Positions2D p =
-                    monaca_py::frames_joints_from_numpy<Positions2D>(positions, 2, "positions");
+                const auto arg = monaca_py::frames_joints_arg<Positions2D>(positions, 2, "positions");
+                const Positions2D& p = arg.get();
                 py::gil_scoped_release release;
                 s = speed_distribution(p, fps);
             }
@@ -249,7 +251,8 @@ void bind_analysis(py::module_& m) {
         [](const py::object& positions, double fps, const py::dict& settings,
            const std::vector<int>& fixed) {
             const KeyposeSettings s = keypose_settings(settings);
-            Positions p = monaca_py::frames_joints_from_numpy<Positions>(positions, 3, "positions");
+            const auto arg = monaca_py::frames_joints_arg<Positions>(positions, 3, "positions");
+            const Positions& p = arg.get();
             KeyposeResult r;
             {
                 py::gil_scoped_release release;
@@ -281,7 +284,8 @@ void bind_analysis(py::module_& m) {
         [](const py::object& positions, double fps, double height, const std::vector<int>& feet,
            const py::dict& settings, int first_usable_frame) {
             const ContactSettings s = contact_settings(settings);
-            Positions p = monaca_py::frames_joints_from_numpy<Positions>(positions, 3, "positions");
+            const auto arg = monaca_py::frames_joints_arg<Positions>(positions, 3, "positions");
+            const Positions& p = arg.get();
             std::vector<FootContacts> r;
             {
                 py::gil_scoped_release release;

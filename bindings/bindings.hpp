@@ -2,6 +2,7 @@
 #pragma once
 
 #include "monaca/error.hpp"
+#include "monaca/huge_pages.hpp"
 #include "monaca/types.hpp"
 
 #include <pybind11/numpy.h>
@@ -9,7 +10,10 @@
 #include <pybind11/stl.h>
 
 #include <cstring>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 namespace monaca_py {
 
@@ -35,12 +39,25 @@ py::array view_frames_joints(Arr& a, int k, py::handle owner) {
                                std::vector<py::ssize_t>{J * K * d, K * d, d}, ptr, owner);
 }
 
+/// The name of the capsule owning a FrameJointArray of K-doubles elements handed to numpy,
+/// so that the array is recognized when it comes back (frames_joints_arg).
+inline const char* frames_joints_capsule_name(int k) {
+    switch (k) {
+        case 1: return "monaca.FrameJointArray.1";
+        case 2: return "monaca.FrameJointArray.2";
+        case 3: return "monaca.FrameJointArray.3";
+        case 4: return "monaca.FrameJointArray.4";
+        default: return nullptr;
+    }
+}
+
 /// Moves a FrameJointArray onto the heap and returns an (F, J, K) float64 array over its
 /// storage, owned by a capsule: results cross into Python without an element copy.
 template <class Arr>
 py::array to_numpy(Arr&& a, int k) {
-    auto* heap = new std::decay_t<Arr>(std::forward<Arr>(a));
-    py::capsule owner(heap, [](void* p) { delete static_cast<std::decay_t<Arr>*>(p); });
+    using A = std::decay_t<Arr>;
+    auto* heap = new A(std::forward<Arr>(a));
+    py::capsule owner(heap, frames_joints_capsule_name(k), [](void* p) { delete static_cast<A*>(p); });
     return view_frames_joints(*heap, k, owner);
 }
 
@@ -54,9 +71,68 @@ Arr frames_joints_from_numpy(const py::handle& obj, int k, const char* what) {
         throw monaca::SettingsError(
             what, "expected shape (frames, joints, " + std::to_string(k) + "), got ndim " +
                       std::to_string(arr.ndim()));
-    Arr out(static_cast<int>(arr.shape(0)), static_cast<int>(arr.shape(1)));
-    std::memcpy(reinterpret_cast<double*>(out.data.data()), arr.data(),
-                sizeof(double) * static_cast<std::size_t>(arr.size()));
+    // Copy-constructed from the buffer in one pass, on huge pages (monaca/huge_pages.hpp):
+    // sizing the vector first would zero-fill it and then overwrite it, two passes over (at
+    // 100,000 frames) 53 MB of fresh memory.
+    using T = typename decltype(std::declval<Arr&>().data)::value_type;
+    static_assert(std::is_standard_layout_v<T> && sizeof(T) % sizeof(double) == 0);
+    Arr out;
+    out.num_frames = static_cast<int>(arr.shape(0));
+    out.num_joints = static_cast<int>(arr.shape(1));
+    if (static_cast<std::size_t>(k) * sizeof(double) != sizeof(T))
+        throw std::logic_error("frames_joints_from_numpy: element size mismatch");
+    const T* first = reinterpret_cast<const T*>(arr.data());
+    const auto n = static_cast<std::size_t>(arr.shape(0) * arr.shape(1));
+    monaca::reserve_huge(out.data, n);
+    out.data.assign(first, first + n);
+    return out;
+}
+
+/// A FrameJointArray argument: the array's own storage when it is one this module handed out
+/// (to_numpy: e.g. Motion.world_positions()) and still covers all of it, else a copy.
+/// Why: a clip's positions go back and forth through every analysis stage; at 100,000 frames
+/// a copy is 53 MB per call, above glibc's mmap threshold, so each call also page-faults
+/// fresh memory in, a cost that grew faster than the clip (issue 3's benchmark).
+template <class Arr>
+class FramesJointsArg {
+public:
+    const Arr& get() const { return held_ != nullptr ? *held_ : copy_; }
+    /// True when no copy was made.
+    bool in_place() const { return held_ != nullptr; }
+
+private:
+    template <class A>
+    friend FramesJointsArg<A> frames_joints_arg(const py::handle& obj, int k, const char* what);
+    const Arr* held_ = nullptr;
+    py::object keep_;  // the array, alive while its storage is used
+    Arr copy_;
+};
+
+/// See FramesJointsArg. The same checks and errors as frames_joints_from_numpy.
+template <class Arr>
+FramesJointsArg<Arr> frames_joints_arg(const py::handle& obj, int k, const char* what) {
+    FramesJointsArg<Arr> out;
+    using Exact = py::array_t<double, py::array::c_style>;
+    const char* name = frames_joints_capsule_name(k);
+    if (name != nullptr && Exact::check_(obj)) {
+        const auto arr = py::reinterpret_borrow<py::array>(obj);
+        // Views of a view share the owner: follow the bases to the object owning the memory.
+        py::object base = arr.base();
+        while (base && py::isinstance<py::array>(base)) base = py::reinterpret_borrow<py::array>(base).base();
+        if (arr.ndim() == 3 && arr.shape(2) == k && base && PyCapsule_CheckExact(base.ptr())) {
+            const char* base_name = PyCapsule_GetName(base.ptr());
+            if (base_name != nullptr && std::strcmp(base_name, name) == 0) {
+                const auto* held = static_cast<const Arr*>(PyCapsule_GetPointer(base.ptr(), base_name));
+                if (held != nullptr && static_cast<const void*>(held->data.data()) == arr.data() &&
+                    held->num_frames == arr.shape(0) && held->num_joints == arr.shape(1)) {
+                    out.held_ = held;
+                    out.keep_ = py::reinterpret_borrow<py::object>(obj);
+                    return out;
+                }
+            }
+        }
+    }
+    out.copy_ = frames_joints_from_numpy<Arr>(obj, k, what);
     return out;
 }
 

@@ -140,7 +140,7 @@ void bind_motion(py::module_& m) {
         .def("select_frames", &Motion::select_frames, py::arg("frames"), py::arg("fps"));
 
     m.def("character_height", [](const py::object& positions) {
-        Positions p = monaca_py::frames_joints_from_numpy<Positions>(positions, 3, "positions");
-        return character_height(p);
+        const auto p = monaca_py::frames_joints_arg<Positions>(positions, 3, "positions");  // in place when it can
+        return character_height(p.get());
     }, py::arg("positions"));
 }

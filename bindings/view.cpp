@@ -65,8 +65,9 @@ py::array to_array(const std::vector<double>& v) {
     return out;
 }
 
-Positions positions_from(const py::handle& obj) {
-    return monaca_py::frames_joints_from_numpy<Positions>(obj, 3, "positions");
+// In place when the array is one this module handed out (bindings.hpp), else a copy.
+monaca_py::FramesJointsArg<Positions> positions_from(const py::handle& obj) {
+    return monaca_py::frames_joints_arg<Positions>(obj, 3, "positions");
 }
 
 // --- settings and cameras <-> dict ------------------------------------------------------
@@ -237,7 +238,8 @@ void bind_view(py::module_& m) {
     m.def(
         "face_directions",
         [](const py::object& positions, const RoleMap& roles) {
-            const Positions p = positions_from(positions);
+            const auto arg = positions_from(positions);
+            const Positions& p = arg.get();
             std::vector<Vec3> f;
             {
                 py::gil_scoped_release release;
@@ -251,8 +253,8 @@ void bind_view(py::module_& m) {
         "face_directions_from_bone",
         [](const py::object& world_rotations, int joint, const py::object& axis) {
             // (F, J, 4) scalar-last quaternions = GLM's dquat storage (x, y, z, w).
-            const Rotations r =
-                monaca_py::frames_joints_from_numpy<Rotations>(world_rotations, 4, "world_rotations");
+            const auto arg = monaca_py::frames_joints_arg<Rotations>(world_rotations, 4, "world_rotations");
+            const Rotations& r = arg.get();
             const Vec3 a = vec3_from(axis, "face_axis");
             std::vector<Vec3> f;
             {
@@ -266,7 +268,8 @@ void bind_view(py::module_& m) {
     m.def(
         "analyse_views",
         [](const py::object& positions, const RoleMap& roles, const py::object& face) {
-            const Positions p = positions_from(positions);
+            const auto arg = positions_from(positions);
+            const Positions& p = arg.get();
             const std::vector<Vec3> f =
                 face.is_none() ? std::vector<Vec3>{} : vec3s_from(face, "face_directions");
             py::gil_scoped_release release;
@@ -302,7 +305,8 @@ void bind_view(py::module_& m) {
         "fit_camera",
         [](const py::object& positions, const RoleMap& roles, const py::object& view,
            double height, int first, const py::object& last, const py::dict& settings) {
-            const Positions p = positions_from(positions);
+            const auto arg = positions_from(positions);
+            const Positions& p = arg.get();
             const ViewSettings s = view_settings(settings);
             const Vec3 v = vec3_from(view, "view");
             const FrameRange r{first, last.is_none() ? p.num_frames - 1 : last.cast<int>()};
@@ -319,7 +323,8 @@ void bind_view(py::module_& m) {
     m.def(
         "project",
         [](const py::object& positions, const py::dict& camera, double height) {
-            const Positions p = positions_from(positions);
+            const auto arg = positions_from(positions);
+            const Positions& p = arg.get();
             const Camera c = camera_from(camera);
             Positions2D q;
             {
@@ -343,7 +348,8 @@ void bind_view(py::module_& m) {
         [](const py::object& positions, const RoleMap& roles, const py::object& speed,
            const std::vector<int>& keyposes, double fps, double height, const py::dict& cuts,
            const py::dict& view, const py::object& face) {
-            const Positions p = positions_from(positions);
+            const auto arg = positions_from(positions);
+            const Positions& p = arg.get();
             const std::vector<double> s = doubles_1d(speed, "speed");
             const CutSettings cs = cut_settings(cuts);
             const ViewSettings vs = view_settings(view);

@@ -6,7 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <memory>
+#include <queue>
 #include <sstream>
 
 namespace monaca {
@@ -64,20 +67,24 @@ std::vector<int> interval_bounds(const std::vector<int>& keyposes, int num_frame
     return b;
 }
 
-// A run of key intervals [bounds[first], bounds[last + 1]] with its Eq. (1) state.
+// A run of key intervals [bounds[first], bounds[last + 1]] with its Eq. (1) state, a node of
+// the doubly linked list of the current cuts.
 struct Segment {
     int first;  // interval indices
     int last;
     RangeView range;  // frames [bounds[first], bounds[last + 1]]
     Vec3 view;        // Eq. (1) over `range`, on the camera side
+    Vec3 raw_view;    // Eq. (1) over `range`, as found
+    int prev = -1, next = -1;  // neighbouring segments; -1 at the clip's ends
+    int version = 0;           // bumped whenever the segment changes; stale heap entries
+    bool alive = true;
 };
 
 struct Planner {
-    const ViewAnalysis& analysis;
-    const std::vector<double>& speed;
     const std::vector<int>& bounds;
     const ImaginaryLine& line;
     double fps;
+    std::shared_ptr<const RangeView::Clip> clip;
 
     // Frames Eq. (1) is taken over: inclusive of the closing key, as VIEWPOINT(L[i], L[i+1]).
     FrameRange view_range(int first, int last) const {
@@ -93,16 +100,38 @@ struct Planner {
     int num_shown(const Segment& s) const { return shown(s.first, s.last).length(); }
 
     Segment interval(int i) const {
-        RangeView r(analysis, speed, view_range(i, i));
-        const Vec3 v = keep_camera_side(r.best_view(), line);
-        return {i, i, std::move(r), v};
-    }
-    Segment merge(const Segment& a, const Segment& b) const {
-        RangeView r = RangeView::merged(a.range, b.range);
-        const Vec3 v = keep_camera_side(r.best_view(), line);
-        return {a.first, b.last, std::move(r), v};
+        RangeView r(clip, view_range(i, i));
+        const Vec3 raw = r.best_view();
+        return {i, i, std::move(r), keep_camera_side(raw, line), raw};
     }
 };
+
+// Candidates of rule 1: an adjacent pair, ordered as the paper's scan picks it — smallest
+// angle, then fewer frames, then leftmost.
+struct PairEntry {
+    double angle;
+    int frames;
+    int first;  // the left segment's first interval: the pair's position along the clip
+    int left, right, left_version, right_version;
+    bool operator>(const PairEntry& o) const {
+        if (angle != o.angle) return angle > o.angle;
+        if (frames != o.frames) return frames > o.frames;
+        return first > o.first;
+    }
+};
+
+// Candidates of rule 2: a cut, shortest first, then earliest.
+struct LengthEntry {
+    double duration;
+    int first;
+    int segment, version;
+    bool operator>(const LengthEntry& o) const {
+        return duration != o.duration ? duration > o.duration : first > o.first;
+    }
+};
+
+template <class T>
+using MinHeap = std::priority_queue<T, std::vector<T>, std::greater<T>>;
 
 }  // namespace
 
@@ -168,66 +197,99 @@ CutPlan plan_cuts(const Positions& world, const RoleMap& roles, const ViewAnalys
 
     CutPlan plan;
     plan.line = imaginary_line(analysis, speed);  // validates the speed once for the clip
-    const Planner P{analysis, speed, bounds, plan.line, fps};
+    const Planner P{bounds, plan.line, fps, RangeView::clip(analysis, speed)};
 
     std::vector<Segment> segs;
+    int num_alive = 0;
     if (settings.enabled) {
         segs.reserve(static_cast<std::size_t>(num_intervals));
-        for (int i = 0; i < num_intervals; ++i) segs.push_back(P.interval(i));
-        const auto merge = [&](std::size_t i) {  // segs[i] absorbs segs[i + 1]
-            segs[i] = P.merge(segs[i], segs[i + 1]);
-            segs.erase(segs.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+        for (int i = 0; i < num_intervals; ++i) {
+            segs.push_back(P.interval(i));
+            segs.back().prev = i - 1;
+            segs.back().next = i + 1 < num_intervals ? i + 1 : -1;
+        }
+        num_alive = num_intervals;
+        // The paper's loops scan every pair (every cut) per merge, O(K²) in all; heaps with
+        // lazy deletion pick the same pair (the same cut) in O(log K).
+        MinHeap<PairEntry> pairs;
+        MinHeap<LengthEntry> lengths;
+        const auto push_pair = [&](int l) {
+            const int r = l < 0 ? -1 : segs[static_cast<std::size_t>(l)].next;
+            if (l < 0 || r < 0) return;
+            const Segment& a = segs[static_cast<std::size_t>(l)];
+            const Segment& b = segs[static_cast<std::size_t>(r)];
+            pairs.push({view_angle_deg(a.view, b.view), P.num_shown(a) + P.num_shown(b), a.first,
+                        l, r, a.version, b.version});
+        };
+        const auto push_length = [&](int i) {
+            const Segment& s = segs[static_cast<std::size_t>(i)];
+            lengths.push({P.duration(s), s.first, i, s.version});
+        };
+        for (int i = 0; i < num_intervals; ++i) {
+            push_pair(i);
+            push_length(i);
+        }
+        const auto current = [&](int i, int version) {
+            return segs[static_cast<std::size_t>(i)].alive &&
+                   segs[static_cast<std::size_t>(i)].version == version;
+        };
+        const auto merge = [&](int l) {  // segment l absorbs the next one
+            Segment& a = segs[static_cast<std::size_t>(l)];
+            Segment& b = segs[static_cast<std::size_t>(a.next)];
+            a.range = RangeView::merged(std::move(a.range), std::move(b.range));
+            a.raw_view = a.range.best_view();
+            a.view = keep_camera_side(a.raw_view, plan.line);
+            a.last = b.last;
+            a.next = b.next;
+            if (b.next >= 0) segs[static_cast<std::size_t>(b.next)].prev = l;
+            b.alive = false;
+            ++a.version;
+            --num_alive;
+            push_pair(a.prev);
+            push_pair(l);
+            push_length(l);
         };
         // Each pass merges one pair, so the loop ends after at most num_intervals − 1 passes.
-        while (segs.size() > 1) {
+        while (num_alive > 1) {
             // Rule 1 (Algorithm 3 lines 7–11): the adjacent pair with the smallest angle.
             // Among equal angles (identical poses give exact ties) the pair with fewer
             // frames goes first: merges stay balanced instead of one cut growing by one
-            // interval at a time, which would make the Eq. (1) recomputations quadratic.
-            std::size_t best = 0;
-            double best_angle = std::numeric_limits<double>::infinity();
-            int best_frames = 0;
-            for (std::size_t i = 0; i + 1 < segs.size(); ++i) {
-                const double d = view_angle_deg(segs[i].view, segs[i + 1].view);
-                const int n = P.num_shown(segs[i]) + P.num_shown(segs[i + 1]);
-                if (d < best_angle || (d == best_angle && n < best_frames)) {
-                    best_angle = d;
-                    best_frames = n;
-                    best = i;
-                }
-            }
-            if (best_angle < settings.min_angle_deg) {
-                merge(best);
+            // interval at a time.
+            while (!pairs.empty() && !(current(pairs.top().left, pairs.top().left_version) &&
+                                       current(pairs.top().right, pairs.top().right_version)))
+                pairs.pop();
+            if (!pairs.empty() && pairs.top().angle < settings.min_angle_deg) {
+                const int l = pairs.top().left;
+                pairs.pop();
+                merge(l);
                 continue;
             }
             // Rule 2 (lines 12–16): the shortest cut with its shorter neighbour. The paper
             // merges with the next one (L[i + 2]), which does not exist for the last cut and
             // can make a long cut longer when the previous one is short.
-            std::size_t shortest = 0;
-            double shortest_d = std::numeric_limits<double>::infinity();
-            for (std::size_t i = 0; i < segs.size(); ++i) {
-                const double d = P.duration(segs[i]);
-                if (d < shortest_d) {
-                    shortest_d = d;
-                    shortest = i;
-                }
-            }
-            if (!(shortest_d < settings.min_duration)) break;
-            if (shortest + 1 == segs.size()) {
-                merge(shortest - 1);
-            } else if (shortest == 0) {
-                merge(0);
+            while (!current(lengths.top().segment, lengths.top().version)) lengths.pop();
+            if (!(lengths.top().duration < settings.min_duration)) break;
+            const int shortest = lengths.top().segment;
+            const Segment& s = segs[static_cast<std::size_t>(shortest)];
+            if (s.next < 0) {
+                merge(s.prev);
+            } else if (s.prev < 0) {
+                merge(shortest);
             } else {
-                const double prev = P.duration(segs[shortest - 1]);
-                const double next = P.duration(segs[shortest + 1]);
-                merge(prev < next ? shortest - 1 : shortest);
+                const double prev = P.duration(segs[static_cast<std::size_t>(s.prev)]);
+                const double next = P.duration(segs[static_cast<std::size_t>(s.next)]);
+                merge(prev < next ? s.prev : shortest);
             }
         }
     }
     // One camera: no other camera to stay consistent with, so Eq. (1) over the clip,
     // not mirrored.
-    const bool single = segs.size() <= 1;
-    const Vec3 single_view = single ? optimal_view(analysis, speed, {0, F - 1}) : Vec3(0.0);
+    const bool single = num_alive <= 1;
+    // When every interval merged, the one segment spans [0, F − 1] and its view as found is
+    // optimal_view over the clip, bit for bit (view.hpp): no need to build the range again.
+    const Vec3 single_view = !single ? Vec3(0.0)
+                             : num_alive == 1 ? segs.front().raw_view
+                                              : optimal_view(analysis, speed, {0, F - 1});
 
     const auto add_cut = [&](int first, int last, const Vec3& view) {
         PlannedCut c;
@@ -241,8 +303,10 @@ CutPlan plan_cuts(const Positions& world, const RoleMap& roles, const ViewAnalys
     if (single) {
         add_cut(0, num_intervals - 1, single_view);
     } else {
-        plan.cuts.reserve(segs.size());
-        for (const Segment& s : segs) add_cut(s.first, s.last, s.view);
+        plan.cuts.reserve(static_cast<std::size_t>(num_alive));
+        for (int i = 0; i >= 0; i = segs[static_cast<std::size_t>(i)].next)
+            add_cut(segs[static_cast<std::size_t>(i)].first, segs[static_cast<std::size_t>(i)].last,
+                    segs[static_cast<std::size_t>(i)].view);
     }
     return plan;
 }

@@ -60,41 +60,84 @@ JointScalars joint_displacements(const Positions2D& positions) {
     return displacements_impl(positions);
 }
 
+namespace {
+
+// S(k) of one frame from its displacements d_j(k) (spec §3.1): the sigmoid of the
+// standardized d_j within the frame weights the mean. One function for both paths below,
+// so that they agree to the bit.
+double frame_speed(const double* row, int J, double fps) {
+    double mean = 0.0;
+    for (int j = 0; j < J; ++j) mean += row[j];
+    mean /= J;
+    double var = 0.0;
+    for (int j = 0; j < J; ++j) var += (row[j] - mean) * (row[j] - mean);
+    const double sd = std::sqrt(var / J);
+    const double eps = 1e-12 * mean;  // relative, so the weighting is unit-free
+    double num = 0.0, den = 0.0;
+    for (int j = 0; j < J; ++j) {
+        // sd + eps == 0 only when every d_j is 0; then the frame's speed is 0 anyway.
+        const double z = (sd + eps > 0.0) ? (row[j] - mean) / (sd + eps) : 0.0;
+        const double w = 1.0 / (1.0 + std::exp(-z));
+        num += w * row[j];
+        den += w;
+    }
+    return fps * num / den;  // den ≥ J·sigmoid(−√J) > 0
+}
+
+// S without the F × J table of displacements: each frame needs only its own d_j, so one
+// row is computed at a time. The table is 17.6 MB at 100,000 frames of 22 joints, written
+// once and read once; this reads the positions once and nothing else (issue 3: memory
+// traffic, not arithmetic, made the stage grow faster than the clip). The same values as
+// weighted_speed(joint_displacements(p)), and the same first non-finite position reported.
+template <class V>
+std::vector<double> streamed_speed(const FrameJointArray<V>& positions, double fps) {
+    require_fps(fps);
+    const int F = positions.num_frames, J = positions.num_joints;
+    if (F < 0 || J < 0 ||
+        positions.data.size() != static_cast<std::size_t>(F) * static_cast<std::size_t>(J))
+        throw InputError("positions: storage does not hold frames × joints entries");
+    std::vector<double> s(static_cast<std::size_t>(std::max(F, 0)), 0.0);
+    if (J <= 0) return s;
+    // Frames are checked in order before their first use, so the error names the first
+    // non-finite position in (frame, joint) order, as a check of all frames up front would.
+    const auto check_frame = [&](int f) {
+        for (int j = 0; j < J; ++j)
+            if (!finite_vec(positions.at(f, j))) {
+                std::ostringstream os;
+                os << "positions: non-finite value at frame " << f << ", joint " << j;
+                throw InputError(os.str());
+            }
+    };
+    std::vector<double> row(static_cast<std::size_t>(J), 0.0);
+    if (F >= 1) check_frame(0);
+    if (F == 1) s[0] = frame_speed(row.data(), J, fps);  // no displacement: every d_j is 0
+    for (int f = 1; f < F; ++f) {
+        check_frame(f);
+        for (int j = 0; j < J; ++j)
+            row[static_cast<std::size_t>(j)] = glm::length(positions.at(f, j) - positions.at(f - 1, j));
+        s[static_cast<std::size_t>(f)] = frame_speed(row.data(), J, fps);
+    }
+    if (F >= 2) s[0] = s[1];  // d_j(0) := d_j(1), spec §3.1, so S(0) = S(1)
+    return s;
+}
+
+}  // namespace
+
 std::vector<double> weighted_speed(const JointScalars& d, double fps) {
     require_fps(fps);
     const int F = d.num_frames, J = d.num_joints;
     std::vector<double> s(static_cast<std::size_t>(std::max(F, 0)), 0.0);
     if (J <= 0) return s;
-    for (int f = 0; f < F; ++f) {
-        const double* row = d.frame(f);
-        double mean = 0.0;
-        for (int j = 0; j < J; ++j) mean += row[j];
-        mean /= J;
-        double var = 0.0;
-        for (int j = 0; j < J; ++j) var += (row[j] - mean) * (row[j] - mean);
-        const double sd = std::sqrt(var / J);
-        const double eps = 1e-12 * mean;  // relative, so the weighting is unit-free
-        double num = 0.0, den = 0.0;
-        for (int j = 0; j < J; ++j) {
-            // sd + eps == 0 only when every d_j is 0; then the frame's speed is 0 anyway.
-            const double z = (sd + eps > 0.0) ? (row[j] - mean) / (sd + eps) : 0.0;
-            const double w = 1.0 / (1.0 + std::exp(-z));
-            num += w * row[j];
-            den += w;
-        }
-        s[static_cast<std::size_t>(f)] = fps * num / den;  // den ≥ J·sigmoid(−√J) > 0
-    }
+    for (int f = 0; f < F; ++f) s[static_cast<std::size_t>(f)] = frame_speed(d.frame(f), J, fps);
     return s;
 }
 
 std::vector<double> speed_distribution(const Positions& positions, double fps) {
-    require_fps(fps);
-    return weighted_speed(joint_displacements(positions), fps);
+    return streamed_speed(positions, fps);
 }
 
 std::vector<double> speed_distribution(const Positions2D& positions, double fps) {
-    require_fps(fps);
-    return weighted_speed(joint_displacements(positions), fps);
+    return streamed_speed(positions, fps);
 }
 
 const char* to_string(EdgeMode mode) {
@@ -206,13 +249,18 @@ void TposeGuardSettings::validate() const {
 double percentile(std::vector<double> values, double p) {
     require_range("percentile", p, 0.0, 100.0);
     if (values.empty()) return 0.0;
-    std::sort(values.begin(), values.end());
     // numpy "linear": position p/100 · (n − 1) between the sorted values.
     const double pos = p / 100.0 * static_cast<double>(values.size() - 1);
     const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
     const std::size_t hi = std::min(lo + 1, values.size() - 1);
     const double t = pos - static_cast<double>(lo);
-    return values[lo] + t * (values[hi] - values[lo]);
+    // Only the sorted values at lo and lo + 1 are needed: a selection, O(n), instead of a
+    // sort, O(n log n) (issue 3: foot contacts take two percentiles of the whole clip).
+    const auto at_lo = values.begin() + static_cast<std::ptrdiff_t>(lo);
+    std::nth_element(values.begin(), at_lo, values.end());
+    const double v_lo = *at_lo;
+    const double v_hi = hi == lo ? v_lo : *std::min_element(at_lo + 1, values.end());
+    return v_lo + t * (v_hi - v_lo);
 }
 
 TposeCheck detect_tpose_frame(const std::vector<double>& speed,

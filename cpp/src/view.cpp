@@ -3,14 +3,19 @@
 #include "monaca/view.hpp"
 
 #include "monaca/error.hpp"
+#include "monaca/huge_pages.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <initializer_list>
 #include <iterator>
 #include <limits>
+#include <memory>
+#include <queue>
 #include <sstream>
 #include <string>
+#include <utility>
 
 namespace monaca {
 
@@ -346,38 +351,380 @@ double folded_angle(const Vec2& folded) {
     return a >= kPi ? 0.0 : a;  // (−x, +0) cannot occur after the fold; guard rounding
 }
 
-// A total order, so sorting a range and merging two sorted ranges give the same array (and
-// the same prefix-sum rounding): best_view() is then independent of how the range was built.
-template <class T>
-bool by_angle_then_frame(const T& x, const T& y) {
-    return x.angle < y.angle || (x.angle == y.angle && x.frame < y.frame);
+// Exact sums: integer addition is associative, so a half-plane sum is the same whatever
+// runs it is assembled from (view.hpp: bit for bit across merges and searches).
+#if defined(__SIZEOF_INT128__) && !defined(MONACA_PORTABLE_INT128)
+__extension__ typedef __int128 i128;
+#else
+// Compilers without a 128-bit integer (MSVC): two's complement in two words, with the few
+// operations the sums need. The conversion to double rounds once, as the built-in type's
+// does, so the scores (and views) are the same on every compiler.
+struct i128 {
+    std::uint64_t lo = 0;
+    std::int64_t hi = 0;
+    i128() = default;
+    i128(std::int64_t v) : lo(static_cast<std::uint64_t>(v)), hi(v < 0 ? -1 : 0) {}  // NOLINT: implicit, as an integer
+    friend i128 operator+(i128 a, i128 b) {
+        i128 r;
+        r.lo = a.lo + b.lo;
+        r.hi = static_cast<std::int64_t>(static_cast<std::uint64_t>(a.hi) + static_cast<std::uint64_t>(b.hi) +
+                                         (r.lo < a.lo ? 1u : 0u));
+        return r;
+    }
+    friend i128 operator-(i128 a, i128 b) {
+        i128 r;
+        r.lo = a.lo - b.lo;
+        r.hi = static_cast<std::int64_t>(static_cast<std::uint64_t>(a.hi) - static_cast<std::uint64_t>(b.hi) -
+                                         (a.lo < b.lo ? 1u : 0u));
+        return r;
+    }
+    i128& operator+=(i128 b) { return *this = *this + b; }
+    i128& operator-=(i128 b) { return *this = *this - b; }
+    explicit operator double() const {
+        const bool negative = hi < 0;
+        std::uint64_t h = static_cast<std::uint64_t>(hi), l = lo;
+        if (negative) {  // magnitude: −x = ~x + 1
+            h = ~h;
+            l = ~l + 1;
+            if (l == 0) ++h;
+        }
+        double m;
+        if (h == 0) {
+            m = static_cast<double>(l);
+        } else {
+            // The top 64 bits with a sticky bit for the rest: one rounding, at bit 11 of 64.
+            int shift = 64;
+            while ((h >> 63) == 0) {
+                h = (h << 1) | (l >> 63);
+                l <<= 1;
+                --shift;
+            }
+            m = std::ldexp(static_cast<double>(h | (l != 0 ? 1u : 0u)), shift);
+        }
+        return negative ? -m : m;
+    }
+};
+#endif
+
+// Each term is at most 2^60 units and a clip has fewer than 2^31 frames, so sums of
+// terms and of their lengths stay below 2^92: far inside 128 bits.
+constexpr int kUnitBits = 60;
+
+int unit_exponent(double max_component) {
+    return max_component > 0.0 && std::isfinite(max_component)
+               ? std::ilogb(max_component) + 1 - kUnitBits
+               : 0;
 }
+
+// 2^e as a factor: a product with a power of two is rounded exactly as ldexp rounds, and
+// far cheaper; ldexp itself only where 2^e is not a normal double.
+struct PowerOfTwo {
+    int e;
+    double factor;
+    explicit PowerOfTwo(int exponent)
+        : e(exponent), factor(exponent >= -1022 && exponent <= 1023 ? std::ldexp(1.0, exponent) : 0.0) {}
+    double operator()(double x) const { return factor != 0.0 ? x * factor : std::ldexp(x, e); }
+};
+
+std::int64_t quantize(double x, const PowerOfTwo& inverse_unit) {
+    return static_cast<std::int64_t>(std::nearbyint(inverse_unit(x)));
+}
+
+double to_double(i128 v, const PowerOfTwo& unit) { return unit(static_cast<double>(v)); }
+
+Vec2 folded_h(const PoseTriangle& t) { return fold(Vec2(t.area * t.normal.x, t.area * t.normal.z)); }
+
+Vec2 folded_candidate(const Vec3& c) { return fold(Vec2(c.x, c.z)); }
 
 }  // namespace
 
-RangeView::RangeView(const ViewAnalysis& a, const std::vector<double>& speed, FrameRange frames)
-    : analysis_(&a), speed_(&speed), frames_(frames) {
-    check_speed(a, speed, frames);
-    items_.reserve(static_cast<std::size_t>(frames.length()));
-    candidates_.reserve(static_cast<std::size_t>(frames.length()));
-    for (int k = frames.first; k <= frames.last; ++k) {
-        const PoseTriangle& t = a.triangles[static_cast<std::size_t>(k)];
-        const double s = speed[static_cast<std::size_t>(k)];
-        const Vec2 h = fold(Vec2(t.area * t.normal.x, t.area * t.normal.z));
-        if (h.x != 0.0 || h.y != 0.0) {  // a zero h adds nothing to any score
-            items_.push_back({folded_angle(h), k, h, s});
-            any_speed_weight_ = any_speed_weight_ || s > 0.0;
+// A sorted run: the frames with a non-zero h by (angle, frame), with prefix sums of their
+// quantized weights, and every frame's candidate by (angle, frame). Immutable once built,
+// so RangeViews copied from one another share it.
+struct RangeView::Run {
+    std::vector<double> item_angle;
+    std::vector<int> item_frame;
+    std::vector<std::int64_t> qx, qy, ql;  // quantized weight (x, y) and its length
+    std::vector<i128> px, py, pl;          // prefix sums (size items + 1) of qx, qy and ql
+    std::vector<double> cand_angle;
+    std::vector<int> cand_frame;
+    int num_frames = 0;
+    bool weighted = false;   // the weights are a_k S_k (n_k)_h (else a_k (n_k)_h)
+
+    int size_class() const { return std::ilogb(static_cast<double>(num_frames)); }
+    std::size_t num_items() const { return item_angle.size(); }
+
+    // The items' quantized weights for the current weighting, then their prefix sums.
+    void quantize_items(const Clip& clip) {
+        const ViewAnalysis& a = *clip.analysis;
+        const std::vector<double>& speed = *clip.speed;
+        const PowerOfTwo e(-(weighted ? clip.exponent_weighted : clip.exponent_area));
+        const std::size_t n = num_items();
+        qx.resize(n);
+        qy.resize(n);
+        ql.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t k = static_cast<std::size_t>(item_frame[i]);
+            Vec2 h = folded_h(a.triangles[k]);
+            if (weighted) h = h * speed[k];  // as a_k S_k, bit for bit the product Eq. (1) sums
+            qx[i] = quantize(h.x, e);
+            qy[i] = quantize(h.y, e);
+            ql[i] = quantize(glm::length(h), e);
         }
-        const Vec3& c = a.candidates[static_cast<std::size_t>(k)];
-        const Vec2 u = fold(Vec2(c.x, c.z));
-        candidates_.push_back({folded_angle(u), k, u});
+        sum_up();
     }
-    std::sort(items_.begin(), items_.end(), by_angle_then_frame<Item>);
-    std::sort(candidates_.begin(), candidates_.end(), by_angle_then_frame<Candidate>);
+    void sum_up() {
+        const std::size_t n = num_items();
+        px.resize(n + 1);
+        py.resize(n + 1);
+        pl.resize(n + 1);
+        px[0] = py[0] = pl[0] = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            px[i + 1] = px[i] + qx[i];
+            py[i + 1] = py[i] + qy[i];
+            pl[i + 1] = pl[i] + ql[i];
+        }
+    }
+    // Index of the first item whose angle is >= x (> x when `after`).
+    std::size_t item_bound(double x, bool after) const {
+        const auto it = after ? std::upper_bound(item_angle.begin(), item_angle.end(), x)
+                              : std::lower_bound(item_angle.begin(), item_angle.end(), x);
+        return static_cast<std::size_t>(it - item_angle.begin());
+    }
+};
+
+namespace {
+
+using Run = RangeView::Run;
+
+// The total order (angle, frame) of view.cpp's runs: sorting a range and merging sorted
+// runs give the same arrays.
+bool before(double angle_a, int frame_a, double angle_b, int frame_b) {
+    return angle_a < angle_b || (angle_a == angle_b && frame_a < frame_b);
+}
+
+std::shared_ptr<Run> build_run(const RangeView::Clip& clip, int first, int last, bool weighted) {
+    const ViewAnalysis& a = *clip.analysis;
+    struct Entry {
+        double angle;
+        int frame;
+    };
+    std::vector<Entry> items, cands;
+    items.reserve(static_cast<std::size_t>(last - first + 1));
+    cands.reserve(static_cast<std::size_t>(last - first + 1));
+    auto run = std::make_shared<Run>();
+    for (int k = first; k <= last; ++k) {
+        const Vec2 h = folded_h(a.triangles[static_cast<std::size_t>(k)]);
+        if (h.x != 0.0 || h.y != 0.0)  // a zero h adds nothing to any score
+            items.push_back({folded_angle(h), k});
+        cands.push_back({folded_angle(folded_candidate(a.candidates[static_cast<std::size_t>(k)])), k});
+    }
+    const auto order = [](const Entry& x, const Entry& y) {
+        return before(x.angle, x.frame, y.angle, y.frame);
+    };
+    std::sort(items.begin(), items.end(), order);
+    std::sort(cands.begin(), cands.end(), order);
+    for (const Entry& e : items) {
+        run->item_angle.push_back(e.angle);
+        run->item_frame.push_back(e.frame);
+    }
+    for (const Entry& e : cands) {
+        run->cand_angle.push_back(e.angle);
+        run->cand_frame.push_back(e.frame);
+    }
+    run->num_frames = last - first + 1;
+    run->weighted = weighted;
+    run->quantize_items(clip);
+    return run;
+}
+
+// Two runs of disjoint frames as one, in linear time (the logarithmic method's merge step).
+std::shared_ptr<Run> merge_runs(const Run& x, const Run& y) {
+    auto r = std::make_shared<Run>();
+    const std::size_t ni = x.num_items() + y.num_items();
+    r->item_angle.resize(ni);
+    r->item_frame.resize(ni);
+    r->qx.resize(ni);
+    r->qy.resize(ni);
+    r->ql.resize(ni);
+    for (std::size_t i = 0, j = 0, o = 0; o < ni; ++o) {
+        const bool take_x = j == y.num_items() ||
+                            (i < x.num_items() && before(x.item_angle[i], x.item_frame[i],
+                                                         y.item_angle[j], y.item_frame[j]));
+        const Run& s = take_x ? x : y;
+        const std::size_t k = take_x ? i++ : j++;
+        r->item_angle[o] = s.item_angle[k];
+        r->item_frame[o] = s.item_frame[k];
+        r->qx[o] = s.qx[k];
+        r->qy[o] = s.qy[k];
+        r->ql[o] = s.ql[k];
+    }
+    const std::size_t nc = x.cand_angle.size() + y.cand_angle.size();
+    r->cand_angle.resize(nc);
+    r->cand_frame.resize(nc);
+    for (std::size_t i = 0, j = 0, o = 0; o < nc; ++o) {
+        const bool take_x = j == y.cand_angle.size() ||
+                            (i < x.cand_angle.size() && before(x.cand_angle[i], x.cand_frame[i],
+                                                               y.cand_angle[j], y.cand_frame[j]));
+        const Run& s = take_x ? x : y;
+        const std::size_t k = take_x ? i++ : j++;
+        r->cand_angle[o] = s.cand_angle[k];
+        r->cand_frame[o] = s.cand_frame[k];
+    }
+    r->num_frames = x.num_frames + y.num_frames;
+    r->weighted = x.weighted;
+    r->sum_up();
+    return r;
+}
+
+// Exact sums over all runs of a range, and Eq. (1) scores from them.
+struct Sums {
+    i128 x = 0, y = 0, l = 0;
+};
+
+struct Scorer {
+    const std::vector<const Run*>& runs;
+    PowerOfTwo unit;
+    Sums total;
+
+    explicit Scorer(const std::vector<const Run*>& r, int e) : runs(r), unit(e) {
+        for (const Run* run : runs) {
+            const std::size_t n = run->num_items();
+            total.x += run->px[n];
+            total.y += run->py[n];
+            total.l += run->pl[n];
+        }
+    }
+    // Σ over items with angle in [lo, hi) (`hi_inclusive`: [lo, hi]).
+    Sums sum(double lo, double hi, bool hi_inclusive) const {
+        Sums s;
+        for (const Run* run : runs) {
+            const std::size_t i0 = run->item_bound(lo, false), i1 = run->item_bound(hi, hi_inclusive);
+            if (i1 <= i0) continue;
+            s.x += run->px[i1] - run->px[i0];
+            s.y += run->py[i1] - run->py[i0];
+            s.l += run->pl[i1] - run->pl[i0];
+        }
+        return s;
+    }
+    // V(θ) = 2 S_+(θ) − T, S_+ over the half-plane run [θ − π/2, θ + π/2) of the sorted angles
+    // (terms at its ends have h · u = 0, so including them changes nothing).
+    Vec2 signed_sum(double angle) const {
+        return signed_sum_of(sum(angle - 0.5 * kPi, angle + 0.5 * kPi, false));
+    }
+    Vec2 signed_sum_of(const Sums& half) const {
+        return Vec2(to_double(half.x + half.x - total.x, unit), to_double(half.y + half.y - total.y, unit));
+    }
+    // The one place a score is computed, so that every search agrees to the bit.
+    double score_of(const Sums& half, const Vec2& u) const {
+        const Vec2 v = signed_sum_of(half);
+        return u.x * v.x + u.y * v.y;
+    }
+    double score(double angle, const Vec2& u) const {
+        return score_of(sum(angle - 0.5 * kPi, angle + 0.5 * kPi, false), u);
+    }
+    double weight() const { return to_double(total.l, unit); }
+    // An upper bound of the score of every candidate with angle in [t0, t1] (view.hpp);
+    // u0, u1 are the unit vectors of the two end candidates.
+    double bound(double t0, double t1, const Vec2& u0, const Vec2& u1, double margin) const {
+        const Vec2 v = signed_sum(t0);
+        const i128 cross = sum(t0 - 0.5 * kPi, t1 - 0.5 * kPi, true).l +
+                           sum(t0 + 0.5 * kPi, t1 + 0.5 * kPi, true).l;
+        // max over the arc of u · v: |v| when v points into the arc, else at an end.
+        const auto det = [](const Vec2& a, const Vec2& b) { return a.x * b.y - a.y * b.x; };
+        const double lin = (det(u0, v) >= 0.0 && det(v, u1) >= 0.0)
+                               ? glm::length(v)
+                               : std::max(glm::dot(u0, v), glm::dot(u1, v));
+        // sin of the arc's width, 1 beyond 90°.
+        const double sin_w = glm::dot(u0, u1) > 0.0 ? std::max(det(u0, u1), 0.0) : 1.0;
+        return lin + 2.0 * to_double(cross, unit) * sin_w + margin;
+    }
+};
+
+}  // namespace
+
+std::shared_ptr<const RangeView::Clip> RangeView::clip(const ViewAnalysis& a,
+                                                       const std::vector<double>& speed) {
+    if (static_cast<int>(speed.size()) != a.num_frames()) {
+        std::ostringstream os;
+        os << "speed: " << speed.size() << " values given for " << a.num_frames() << " frames";
+        throw InputError(os.str());
+    }
+    // The unit is a function of the whole clip (not of the range), so that every range
+    // quantizes a frame's weight alike; frames with an invalid speed are left out here and
+    // rejected by the range that contains them.
+    double max_w = 0.0, max_a = 0.0;
+    for (int k = 0; k < a.num_frames(); ++k) {
+        const Vec2 h = folded_h(a.triangles[static_cast<std::size_t>(k)]);
+        max_a = std::max({max_a, std::abs(h.x), std::abs(h.y)});
+        const double s = speed[static_cast<std::size_t>(k)];
+        if (s >= 0.0 && std::isfinite(s)) {
+            const Vec2 q = h * s;
+            max_w = std::max({max_w, std::abs(q.x), std::abs(q.y)});
+        }
+    }
+    auto c = std::make_shared<Clip>();
+    c->analysis = &a;
+    c->speed = &speed;
+    c->exponent_weighted = unit_exponent(max_w);
+    c->exponent_area = unit_exponent(max_a);
+    return c;
+}
+
+RangeView::RangeView(const ViewAnalysis& a, const std::vector<double>& speed, FrameRange frames)
+    : RangeView(clip(a, speed), frames) {}
+
+RangeView::RangeView(std::shared_ptr<const Clip> c, FrameRange frames)
+    : clip_(std::move(c)), frames_(frames) {
+    const ViewAnalysis& a = *clip_->analysis;
+    const std::vector<double>& speed = *clip_->speed;
+    check_speed(a, speed, frames);
+    for (int k = frames.first; k <= frames.last; ++k) {
+        const Vec2 h = folded_h(a.triangles[static_cast<std::size_t>(k)]);
+        const bool item = h.x != 0.0 || h.y != 0.0;
+        has_items_ = has_items_ || item;
+        any_speed_weight_ = any_speed_weight_ || (item && speed[static_cast<std::size_t>(k)] > 0.0);
+    }
+    if (frames.last > frames.first)
+        runs_.push_back(build_run(*clip_, frames.first, frames.last - 1, any_speed_weight_));
+    last_ = build_run(*clip_, frames.last, frames.last, any_speed_weight_);
+}
+
+void RangeView::requantize() {
+    // A still range merged with a moving one: its frames now weigh a_k S_k. Each frame is
+    // requantized at most once (a range never becomes still again), O(F log F) in all.
+    const auto redo = [&](std::shared_ptr<Run>& r) {
+        if (!r || r->weighted == any_speed_weight_) return;
+        auto w = std::make_shared<Run>(*r);
+        w->weighted = any_speed_weight_;
+        w->quantize_items(*clip_);
+        r = std::move(w);
+    };
+    for (auto& r : runs_) redo(r);
+    redo(last_);
+}
+
+void RangeView::add_run(std::shared_ptr<Run> r) {
+    // At most one run per size class: equal classes merge (each merge raises a frame's class,
+    // so a frame is merged at most log2 F times).
+    for (;;) {
+        const auto same = std::find_if(runs_.begin(), runs_.end(), [&](const std::shared_ptr<Run>& x) {
+            return x->size_class() == r->size_class();
+        });
+        if (same == runs_.end()) break;
+        r = merge_runs(**same, *r);
+        runs_.erase(same);
+    }
+    runs_.push_back(std::move(r));
 }
 
 RangeView RangeView::merged(const RangeView& a, const RangeView& b) {
-    if (a.analysis_ != b.analysis_ || a.speed_ != b.speed_)
+    return merged(RangeView(a), RangeView(b));
+}
+
+RangeView RangeView::merged(RangeView&& a, RangeView&& b) {
+    if (!a.clip_ || !b.clip_ || a.clip_->analysis != b.clip_->analysis ||
+        a.clip_->speed != b.clip_->speed)
         throw SettingsError("frames", "the ranges to merge come from different clips");
     if (b.frames_.first != a.frames_.last && b.frames_.first != a.frames_.last + 1) {
         std::ostringstream os;
@@ -385,60 +732,196 @@ RangeView RangeView::merged(const RangeView& a, const RangeView& b) {
            << "] does not follow [" << a.frames_.first << ", " << a.frames_.last << "]";
         throw SettingsError("frames", os.str());
     }
+    const bool shared_key = b.frames_.first == a.frames_.last;
+    RangeView& big = a.frames_.length() >= b.frames_.length() ? a : b;
+    RangeView& small = &big == &a ? b : a;
     RangeView r;
-    r.analysis_ = a.analysis_;
-    r.speed_ = a.speed_;
+    r.clip_ = big.clip_;
     r.frames_ = {a.frames_.first, b.frames_.last};
     r.any_speed_weight_ = a.any_speed_weight_ || b.any_speed_weight_;
-    // set_union keeps a frame the two ranges share (the key between them) once: equal keys
-    // (angle, frame) are the same frame's entry.
-    r.items_.reserve(a.items_.size() + b.items_.size());
-    std::set_union(a.items_.begin(), a.items_.end(), b.items_.begin(), b.items_.end(),
-                   std::back_inserter(r.items_), by_angle_then_frame<Item>);
-    r.candidates_.reserve(a.candidates_.size() + b.candidates_.size());
-    std::set_union(a.candidates_.begin(), a.candidates_.end(), b.candidates_.begin(),
-                   b.candidates_.end(), std::back_inserter(r.candidates_),
-                   by_angle_then_frame<Candidate>);
+    r.has_items_ = a.has_items_ || b.has_items_;
+    r.runs_ = std::move(big.runs_);
+    r.last_ = std::move(b.last_);
+    r.requantize();
+    std::vector<std::shared_ptr<Run>> extra = std::move(small.runs_);
+    // a's last frame is b's first: held by b already when the ranges share the key frame.
+    if (!shared_key) extra.push_back(std::move(a.last_));
+    for (auto& x : extra) {
+        if (x->weighted != r.any_speed_weight_) {
+            auto w = std::make_shared<Run>(*x);
+            w->weighted = r.any_speed_weight_;
+            w->quantize_items(*r.clip_);
+            x = std::move(w);
+        }
+        r.add_run(std::move(x));
+    }
     return r;
 }
 
-Vec3 RangeView::best_view() const {
-    const ViewAnalysis& a = *analysis_;
-    if (items_.empty()) {
+Vec3 RangeView::best_view(Search search) const {
+    const ViewAnalysis& a = *clip_->analysis;
+    if (!has_items_) {
         // No triangle shows any area on the camera circle: the mean face direction.
         Vec3 m(0.0);
         for (int k = frames_.first; k <= frames_.last; ++k) m += a.face[static_cast<std::size_t>(k)];
         Vec3 h;
         return horizontal_unit(m, &h) ? h : a.face[static_cast<std::size_t>(frames_.first)];
     }
+    std::vector<const Run*> runs;
+    for (const auto& r : runs_) runs.push_back(r.get());
+    runs.push_back(last_.get());
     // Weights a_k S_k, or a_k alone for a still range (documented in the header).
-    std::vector<Vec2> prefix(items_.size() + 1, Vec2(0.0));
-    double scale = 0.0;
-    for (std::size_t i = 0; i < items_.size(); ++i) {
-        const Vec2 h = any_speed_weight_ ? items_[i].h * items_[i].speed : items_[i].h;
-        prefix[i + 1] = prefix[i] + h;
-        scale += glm::length(h);
-    }
-    const Vec2 total = prefix.back();
+    const Scorer scorer(runs, any_speed_weight_ ? clip_->exponent_weighted : clip_->exponent_area);
+    const double total_weight = scorer.weight();
+    const double tol = 1e-12 * total_weight;
+    // What the bound may lose: rounding of its own arithmetic (a few ulps of the total
+    // weight) and the quantization of each term (under 2 units of length and direction).
+    std::size_t num_items = 0;
+    for (const Run* r : runs) num_items += r->num_items();
+    const double margin = 1e-13 * total_weight + scorer.unit(4.0 * static_cast<double>(num_items));
 
-    // F(u) = u · (2 S_+(u) − T): S_+ sums the folded h within ±90° of the folded u, one run
-    // [i0, i1) of the sorted angles. Candidates ascend in angle, so both ends only move
-    // forward. Terms at the run's ends have h · u = 0, so including them changes nothing.
-    int best_frame = -1;
+    // Branch and bound over the candidates' angles (view.hpp). A node is a range of
+    // candidates [begin, end) in every run; the best-bounded node is opened first.
+    struct Node {
+        double bound;
+        std::vector<std::pair<std::size_t, std::size_t>> ranges;
+        bool operator<(const Node& o) const { return bound < o.bound; }
+    };
+    const auto extent = [&](const Node& n, double* t0, double* t1, std::size_t* count,
+                            int* f0 = nullptr, int* f1 = nullptr) {
+        *t0 = std::numeric_limits<double>::infinity();
+        *t1 = -*t0;
+        *count = 0;
+        for (std::size_t i = 0; i < runs.size(); ++i) {
+            const auto [b, e] = n.ranges[i];
+            if (b == e) continue;
+            if (runs[i]->cand_angle[b] < *t0) {
+                *t0 = runs[i]->cand_angle[b];
+                if (f0) *f0 = runs[i]->cand_frame[b];
+            }
+            if (runs[i]->cand_angle[e - 1] > *t1) {
+                *t1 = runs[i]->cand_angle[e - 1];
+                if (f1) *f1 = runs[i]->cand_frame[e - 1];
+            }
+            *count += e - b;
+        }
+    };
+    const auto node_bound = [&](const Node& n) {
+        double t0, t1;
+        std::size_t count;
+        int f0 = 0, f1 = 0;
+        extent(n, &t0, &t1, &count, &f0, &f1);
+        return scorer.bound(t0, t1, folded_candidate(a.candidates[static_cast<std::size_t>(f0)]),
+                            folded_candidate(a.candidates[static_cast<std::size_t>(f1)]), margin);
+    };
     double best = -std::numeric_limits<double>::infinity();
-    const double tol = 1e-12 * scale;
-    std::size_t i0 = 0, i1 = 0;
-    for (const Candidate& c : candidates_) {
-        const double lo = c.angle - 0.5 * kPi, hi = c.angle + 0.5 * kPi;
-        while (i0 < items_.size() && items_[i0].angle < lo) ++i0;
-        while (i1 < items_.size() && items_[i1].angle < hi) ++i1;
-        const double score = glm::dot(c.u, 2.0 * (prefix[i1] - prefix[i0]) - total);
-        if (score > best + tol || (score >= best - tol && c.frame < best_frame)) {
-            best = score;
-            best_frame = c.frame;
+    std::vector<std::pair<double, int>> scored;  // (score, frame) of every candidate scored
+    const auto winner = [&] {
+        // Every candidate left unscored is below best − tol, so the earliest frame within
+        // the tolerance of the best is among the scored ones.
+        int best_frame = std::numeric_limits<int>::max();
+        for (const auto& [sc, frame] : scored)
+            if (sc >= best - tol) best_frame = std::min(best_frame, frame);
+        return a.candidates[static_cast<std::size_t>(best_frame)];
+    };
+    std::size_t num_candidates = 0;
+    for (const Run* r : runs) num_candidates += r->cand_angle.size();
+    // A sweep scores every candidate in O(L · runs); below a few thousand frames it is
+    // cheaper than bounding arcs (most key intervals), above the search is.
+    constexpr std::size_t kSweepBelow = 4096;
+    if (search == Search::Sweep || (search == Search::Automatic && num_candidates < kSweepBelow)) {
+        scored.reserve(num_candidates);
+        for (const Run* rc : runs) {
+            // Candidates ascend in angle, so every run's half-plane ends only move forward.
+            std::vector<std::pair<std::size_t, std::size_t>> ends(runs.size(), {0, 0});
+            for (std::size_t c = 0; c < rc->cand_angle.size(); ++c) {
+                const double angle = rc->cand_angle[c];
+                const double lo = angle - 0.5 * kPi, hi = angle + 0.5 * kPi;
+                Sums half;
+                for (std::size_t i = 0; i < runs.size(); ++i) {
+                    const Run& ri = *runs[i];
+                    auto& [i0, i1] = ends[i];
+                    while (i0 < ri.num_items() && ri.item_angle[i0] < lo) ++i0;
+                    while (i1 < ri.num_items() && ri.item_angle[i1] < hi) ++i1;
+                    half.x += ri.px[i1] - ri.px[i0];
+                    half.y += ri.py[i1] - ri.py[i0];
+                }
+                const int frame = rc->cand_frame[c];
+                const double sc = scorer.score_of(
+                    half, folded_candidate(a.candidates[static_cast<std::size_t>(frame)]));
+                scored.emplace_back(sc, frame);
+                best = std::max(best, sc);
+            }
+        }
+        return winner();
+    }
+    std::priority_queue<Node> open;
+    {
+        Node root;
+        for (const Run* r : runs) root.ranges.emplace_back(0, r->cand_angle.size());
+        root.bound = node_bound(root);
+        open.push(std::move(root));
+    }
+    // Below this many candidates scoring each is cheaper than bounding arcs (a key interval
+    // of a few hundred frames is mostly scored directly).
+    constexpr std::size_t kLeaf = 48;
+    while (!open.empty() && !(open.top().bound < best - tol)) {
+        Node n = open.top();
+        open.pop();
+        double t0, t1;
+        std::size_t count;
+        extent(n, &t0, &t1, &count);
+        // Split at the middle angle; when that leaves one side empty (the angles are equal
+        // or adjacent doubles) or the node is small, score its candidates.
+        const double mid = t0 + 0.5 * (t1 - t0);
+        Node lo, hi;
+        std::size_t lo_count = 0, hi_count = 0;
+        if (count > kLeaf && t0 < t1) {
+            for (std::size_t i = 0; i < runs.size(); ++i) {
+                const auto [b, e] = n.ranges[i];
+                const auto& ang = runs[i]->cand_angle;
+                const std::size_t m = static_cast<std::size_t>(
+                    std::upper_bound(ang.begin() + static_cast<std::ptrdiff_t>(b),
+                                     ang.begin() + static_cast<std::ptrdiff_t>(e), mid) -
+                    ang.begin());
+                lo.ranges.emplace_back(b, m);
+                hi.ranges.emplace_back(m, e);
+                lo_count += m - b;
+                hi_count += e - m;
+            }
+        }
+        if (lo_count == 0 || hi_count == 0) {
+            // Equal candidates (identical poses, all at one angle) score equally: score each
+            // distinct one once.
+            const bool one_angle = t0 == t1;
+            std::vector<std::pair<Vec2, std::size_t>> seen;
+            for (std::size_t i = 0; i < runs.size(); ++i) {
+                for (std::size_t c = n.ranges[i].first; c < n.ranges[i].second; ++c) {
+                    const int frame = runs[i]->cand_frame[c];
+                    const Vec2 u = folded_candidate(a.candidates[static_cast<std::size_t>(frame)]);
+                    const auto it = !one_angle ? seen.end()
+                                               : std::find_if(seen.begin(), seen.end(), [&](const auto& s) {
+                                                     return s.first.x == u.x && s.first.y == u.y;
+                                                 });
+                    if (it != seen.end()) {
+                        auto& rec = scored[it->second];
+                        rec.second = std::min(rec.second, frame);
+                        continue;
+                    }
+                    const double s = scorer.score(runs[i]->cand_angle[c], u);
+                    seen.emplace_back(u, scored.size());
+                    scored.emplace_back(s, frame);
+                    best = std::max(best, s);
+                }
+            }
+            continue;
+        }
+        for (Node* child : {&lo, &hi}) {
+            child->bound = node_bound(*child);
+            if (!(child->bound < best - tol)) open.push(std::move(*child));
         }
     }
-    return a.candidates[static_cast<std::size_t>(best_frame)];
+    return winner();
 }
 
 Vec3 optimal_view(const ViewAnalysis& a, const std::vector<double>& speed, FrameRange frames) {
@@ -573,14 +1056,23 @@ Vec2 project_point(const Vec3& point, const Camera& camera, double height) {
 Positions2D project(const Positions& world, const Camera& camera, double height) {
     check_height(height);
     const CameraFrame cf(camera);
-    Positions2D out(world.num_frames, world.num_joints);
+    // Filled in one pass on huge pages (huge_pages.hpp): sizing the array first would
+    // zero-fill it and then overwrite it, two passes over (at 100,000 frames) 35 MB of fresh
+    // memory.
+    Positions2D out;
+    out.num_frames = world.num_frames;
+    out.num_joints = world.num_joints;
+    reserve_huge(out.data, world.data.size());
     double depth = 0.0;
+    Vec2 q;
     for (int f = 0; f < world.num_frames; ++f)
-        for (int j = 0; j < world.num_joints; ++j)
-            if (!project_with(cf, world.at(f, j), height, &out.at(f, j), &depth))
+        for (int j = 0; j < world.num_joints; ++j) {
+            if (!project_with(cf, world.at(f, j), height, &q, &depth))
                 throw_projection_error(
                     "frame " + std::to_string(f) + ", joint " + std::to_string(j),
                     world.at(f, j), depth);
+            out.data.push_back(q);
+        }
     return out;
 }
 

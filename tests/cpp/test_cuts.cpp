@@ -228,6 +228,165 @@ TEST_CASE("cuts: random view sequences always satisfy the rules") {
     }
 }
 
+namespace {
+
+// Algorithm 3 as the paper's loops read (cuts.hpp), kept straightforward as the reference
+// of plan_cuts' heaps and incremental ranges: every pass scans all pairs (all cuts), and
+// every merged cut's view is Eq. (1) recomputed from scratch over its whole key range.
+std::vector<PlannedCut> naive_cuts(const Positions& world, const ViewAnalysis& a,
+                                   const std::vector<double>& speed, const std::vector<int>& keys,
+                                   const CutSettings& s) {
+    const int F = world.num_frames;
+    std::vector<int> b = keys;
+    if (b.front() != 0) b.insert(b.begin(), 0);
+    if (b.back() != F - 1) b.push_back(F - 1);
+    const int n = static_cast<int>(b.size()) - 1;
+    const ImaginaryLine line = imaginary_line(a, speed);
+    struct Seg {
+        int first, last;
+        Vec3 view;
+    };
+    const auto shown = [&](int first, int last) {
+        const int end = b[static_cast<std::size_t>(last) + 1];
+        return FrameRange{b[static_cast<std::size_t>(first)], last + 2 == static_cast<int>(b.size()) ? end : end - 1};
+    };
+    const auto view_of = [&](int first, int last) {
+        return keep_camera_side(
+            optimal_view(a, speed, {b[static_cast<std::size_t>(first)], b[static_cast<std::size_t>(last) + 1]}), line);
+    };
+    std::vector<Seg> segs;
+    for (int i = 0; i < n; ++i) segs.push_back({i, i, view_of(i, i)});
+    const auto merge = [&](std::size_t i) {
+        segs[i] = {segs[i].first, segs[i + 1].last, view_of(segs[i].first, segs[i + 1].last)};
+        segs.erase(segs.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+    };
+    while (segs.size() > 1) {
+        std::size_t best = 0;
+        double best_angle = 1e300;
+        int best_frames = 0;
+        for (std::size_t i = 0; i + 1 < segs.size(); ++i) {
+            const double d = view_angle_deg(segs[i].view, segs[i + 1].view);
+            const int f = shown(segs[i].first, segs[i].last).length() +
+                          shown(segs[i + 1].first, segs[i + 1].last).length();
+            if (d < best_angle || (d == best_angle && f < best_frames)) {
+                best_angle = d;
+                best_frames = f;
+                best = i;
+            }
+        }
+        if (best_angle < s.min_angle_deg) {
+            merge(best);
+            continue;
+        }
+        std::size_t shortest = 0;
+        double shortest_d = 1e300;
+        for (std::size_t i = 0; i < segs.size(); ++i) {
+            const double d = shown(segs[i].first, segs[i].last).length() / kFps;
+            if (d < shortest_d) {
+                shortest_d = d;
+                shortest = i;
+            }
+        }
+        if (!(shortest_d < s.min_duration)) break;
+        if (shortest + 1 == segs.size()) {
+            merge(shortest - 1);
+        } else if (shortest == 0) {
+            merge(0);
+        } else {
+            const double prev = shown(segs[shortest - 1].first, segs[shortest - 1].last).length() / kFps;
+            const double next = shown(segs[shortest + 1].first, segs[shortest + 1].last).length() / kFps;
+            merge(prev < next ? shortest - 1 : shortest);
+        }
+    }
+    std::vector<PlannedCut> out;
+    if (segs.size() <= 1) segs = {{0, n - 1, optimal_view(a, speed, {0, F - 1})}};
+    for (const Seg& g : segs) {
+        PlannedCut c;
+        c.frames = shown(g.first, g.last);
+        c.intervals = {g.first, g.last};
+        c.view = g.view;
+        c.camera = fit_camera(world, one_joint_per_role(), c.frames, c.view, 1.7);
+        out.push_back(c);
+    }
+    return out;
+}
+
+void check_equals_naive(const Positions& world, const std::vector<double>& speed,
+                        const std::vector<int>& keys, const CutSettings& s) {
+    const ViewAnalysis a = analyse_views(world, one_joint_per_role());
+    const CutPlan p = plan_cuts(world, one_joint_per_role(), a, speed, keys, kFps, 1.7, s);
+    const std::vector<PlannedCut> q = naive_cuts(world, a, speed, keys, s);
+    REQUIRE(p.cuts.size() == q.size());
+    for (std::size_t i = 0; i < q.size(); ++i) {
+        CAPTURE(i);
+        CHECK(p.cuts[i].frames == q[i].frames);
+        CHECK(p.cuts[i].intervals == q[i].intervals);
+        CHECK(glm::length(p.cuts[i].view - q[i].view) == 0.0);
+        CHECK(glm::length(p.cuts[i].camera.position - q[i].camera.position) == 0.0);
+        CHECK(glm::length(p.cuts[i].camera.target - q[i].camera.target) == 0.0);
+    }
+}
+
+// A random walk of every joint (any pose, no planted views), turning slowly in yaw so that
+// key intervals have views a few degrees to tens of degrees apart.
+Positions turning_walk(int frames, unsigned seed, double turn_deg_per_frame) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    Positions base(frames, kNumRoles), p(frames, kNumRoles);
+    for (int j = 0; j < kNumRoles; ++j) base.at(0, j) = Vec3(u(rng), 1.0 + u(rng), 0.3 * u(rng));
+    for (int f = 1; f < frames; ++f)
+        for (int j = 0; j < kNumRoles; ++j)
+            base.at(f, j) = 0.98 * base.at(f - 1, j) + 0.02 * base.at(0, j) + 0.03 * Vec3(u(rng), u(rng), u(rng));
+    for (int f = 0; f < frames; ++f) {
+        const double a = turn_deg_per_frame * f * kPi / 180.0;
+        for (int j = 0; j < kNumRoles; ++j) {
+            const Vec3 q = base.at(f, j);
+            p.at(f, j) = Vec3(std::cos(a) * q.x + std::sin(a) * q.z, q.y, -std::sin(a) * q.x + std::cos(a) * q.z);
+        }
+    }
+    return p;
+}
+
+}  // namespace
+
+TEST_CASE("cuts: plan_cuts equals the straightforward Algorithm 3 on random clips") {
+    std::mt19937 rng(77);
+    for (int trial = 0; trial < 24; ++trial) {
+        CAPTURE(trial);
+        const int F = 300 + static_cast<int>(rng() % 3000);
+        const Positions p = turning_walk(F, 100u + static_cast<unsigned>(trial), (trial % 4) * 0.05);
+        std::uniform_real_distribution<double> sp(0.0, 2.0);
+        std::vector<double> speed(static_cast<std::size_t>(F));
+        for (double& x : speed) x = sp(rng);
+        if (trial % 3 == 0)  // a still stretch: those intervals weigh by area alone
+            for (int k = F / 4; k < F / 2; ++k) speed[static_cast<std::size_t>(k)] = 0.0;
+        std::vector<int> keys;
+        for (int k = static_cast<int>(rng() % 5); k < F; k += 5 + static_cast<int>(rng() % 120)) keys.push_back(k);
+        CutSettings s;
+        s.min_angle_deg = std::vector<double>{30.0, 10.0, 60.0, 2.0}[static_cast<std::size_t>(trial % 4)];
+        s.min_duration = std::vector<double>{1.0, 0.0, 0.4}[static_cast<std::size_t>(trial % 3)];
+        check_equals_naive(p, speed, keys, s);
+    }
+}
+
+TEST_CASE("cuts: one cut absorbing its neighbours one by one (long ranges) equals the reference") {
+    // Near-identical views over 20,000 frames and 400 keys: the growing cut is soon longer
+    // than 4096 frames, so its view comes from the branch and bound, not the sweep.
+    const int F = 20000;
+    const Positions p = turning_walk(F, 5u, 0.0);
+    std::mt19937 rng(6);
+    std::uniform_real_distribution<double> sp(0.5, 1.5);
+    std::vector<double> speed(static_cast<std::size_t>(F));
+    for (double& x : speed) x = sp(rng);
+    std::vector<int> keys;
+    for (int k = 0; k < F; k += 50) keys.push_back(k);
+    CutSettings s;
+    check_equals_naive(p, speed, keys, s);
+    s.min_angle_deg = 3.0;
+    s.min_duration = 0.0;
+    check_equals_naive(p, speed, keys, s);
+}
+
 TEST_CASE("cuts off: one cut, one camera, Eq. (1) over the whole clip") {
     const TestClip c = make_clip({{240, 20, 1}, {240, 70, 1}, {240, -60, 1}});
     CutSettings off;

@@ -257,7 +257,7 @@ TEST_CASE("Eq. (1): rotating the pose by 90 deg about Y rotates the chosen view 
     }
 }
 
-TEST_CASE("Eq. (1): the O(L log L) sweep finds the best candidate that brute force finds") {
+TEST_CASE("Eq. (1): the optimal view is the best candidate that brute force finds") {
     const RoleMap roles = one_joint_per_role();
     for (unsigned seed : {1u, 2u, 3u}) {
         const Positions p = random_clip(400, seed);
@@ -301,6 +301,124 @@ TEST_CASE("Eq. (1): merged ranges give exactly the view of the whole range") {
                     SettingsError);
     CHECK_THROWS_AS(RangeView::merged(RangeView(a, speed, {0, 40}), RangeView(a, still, {40, 50})),
                     SettingsError);
+}
+
+// Eq. (1) by its definition with the documented tie rule, in long double: every
+// candidate's score, then the earliest frame within 1e-12 of the total weight of the best.
+Vec3 brute_force_view(const ViewAnalysis& a, const std::vector<double>& speed, FrameRange r) {
+    bool moving = false;
+    for (int k = r.first; k <= r.last; ++k) {
+        const PoseTriangle& t = a.triangles[static_cast<std::size_t>(k)];
+        moving = moving || (std::hypot(t.normal.x, t.normal.z) * t.area > 0.0 &&
+                            speed[static_cast<std::size_t>(k)] > 0.0);
+    }
+    std::vector<long double> score(static_cast<std::size_t>(r.length()), 0.0L);
+    long double total = 0.0L, best = -1.0L;
+    for (int k = r.first; k <= r.last; ++k) {
+        const PoseTriangle& t = a.triangles[static_cast<std::size_t>(k)];
+        const long double w = t.area * (moving ? speed[static_cast<std::size_t>(k)] : 1.0);
+        total += w * std::hypot(static_cast<long double>(t.normal.x), static_cast<long double>(t.normal.z));
+    }
+    for (int c = r.first; c <= r.last; ++c) {
+        const Vec3& u = a.candidates[static_cast<std::size_t>(c)];
+        long double s = 0.0L;
+        for (int k = r.first; k <= r.last; ++k) {
+            const PoseTriangle& t = a.triangles[static_cast<std::size_t>(k)];
+            const long double w = t.area * (moving ? speed[static_cast<std::size_t>(k)] : 1.0);
+            s += w * std::abs(static_cast<long double>(t.normal.x) * u.x +
+                              static_cast<long double>(t.normal.z) * u.z);
+        }
+        score[static_cast<std::size_t>(c - r.first)] = s;
+        best = std::max(best, s);
+    }
+    for (int c = r.first; c <= r.last; ++c)
+        if (score[static_cast<std::size_t>(c - r.first)] >= best - 1e-12L * total)
+            return a.candidates[static_cast<std::size_t>(c)];
+    return Vec3(0.0);
+}
+
+TEST_CASE("Eq. (1): the sweep, the branch and bound and brute force agree") {
+    const RoleMap roles = one_joint_per_role();
+    for (unsigned seed : {11u, 12u}) {
+        // Long enough for the automatic choice to take the branch and bound (>= 4096 frames).
+        const int F = 5000;
+        const Positions p = random_clip(F, seed);
+        const ViewAnalysis a = analyse_views(p, roles);
+        std::vector<double> speed = random_speed(F, seed + 7);
+        for (int k = 600; k < 900; ++k) speed[static_cast<std::size_t>(k)] = 0.0;
+        std::mt19937 rng(seed);
+        for (int trial = 0; trial < 12; ++trial) {
+            int x = static_cast<int>(rng() % F), y = static_cast<int>(rng() % F);
+            if (trial == 0) x = 0, y = F - 1;
+            if (trial == 1) x = 600, y = 899;  // still: the areas alone
+            if (x > y) std::swap(x, y);
+            const FrameRange r{x, y};
+            CAPTURE(x);
+            CAPTURE(y);
+            const RangeView v(a, speed, r);
+            const Vec3 sweep = v.best_view(RangeView::Search::Sweep);
+            const Vec3 bb = v.best_view(RangeView::Search::BranchAndBound);
+            CHECK(glm::length(sweep - bb) == 0.0);
+            CHECK(glm::length(optimal_view(a, speed, r) - bb) == 0.0);
+            if (r.length() <= 1500) CHECK(glm::length(brute_force_view(a, speed, r) - bb) == 0.0);
+        }
+    }
+}
+
+TEST_CASE("Eq. (1): identical poses tie exactly and the earliest frame wins") {
+    const RoleMap roles = one_joint_per_role();
+    // 40 copies of one 150-frame clip: every candidate recurs 40 times with equal scores.
+    const Positions base = random_clip(150, 21);
+    Positions p(6000, kNumRoles);
+    for (int f = 0; f < 6000; ++f)
+        for (int j = 0; j < kNumRoles; ++j) p.at(f, j) = base.at(f % 150, j);
+    const ViewAnalysis a = analyse_views(p, roles);
+    std::vector<double> speed(6000);
+    const std::vector<double> s0 = random_speed(150, 22);
+    for (int f = 0; f < 6000; ++f) speed[static_cast<std::size_t>(f)] = s0[static_cast<std::size_t>(f % 150)];
+    const RangeView v(a, speed, {0, 5999});
+    const Vec3 bb = v.best_view(RangeView::Search::BranchAndBound);
+    CHECK(glm::length(v.best_view(RangeView::Search::Sweep) - bb) == 0.0);
+    CHECK(glm::length(bb - brute_force_view(a, speed, {0, 149})) == 0.0);
+}
+
+TEST_CASE("Eq. (1): a range merged from many pieces equals the range built at once") {
+    const RoleMap roles = one_joint_per_role();
+    const int F = 9000;
+    const Positions p = random_clip(F, 31);
+    const ViewAnalysis a = analyse_views(p, roles);
+    std::vector<double> speed = random_speed(F, 32);
+    for (int k = 0; k < 700; ++k) speed[static_cast<std::size_t>(k)] = 0.0;  // a still start
+    const auto clip = RangeView::clip(a, speed);
+    std::mt19937 rng(33);
+    std::uniform_int_distribution<int> len(1, 400);
+    // Grow one range piece by piece, on the left and on the right, pieces sharing their
+    // first frame with the range or starting after it (both forms of key intervals).
+    const int mid = F / 2;
+    RangeView grown(clip, {mid, mid + len(rng)});
+    int step = 0;
+    while (grown.frames().first > 0 || grown.frames().last < F - 1) {
+        const bool left = (step++ % 3 == 0 && grown.frames().first > 0) || grown.frames().last == F - 1;
+        const bool share = rng() % 2 == 0;
+        if (left) {
+            const int last = share ? grown.frames().first : grown.frames().first - 1;
+            const int first = std::max(0, last - len(rng));
+            grown = RangeView::merged(RangeView(clip, {first, last}), std::move(grown));
+        } else {
+            const int first = share ? grown.frames().last : grown.frames().last + 1;
+            const int last = std::min(F - 1, first + len(rng));
+            grown = RangeView::merged(std::move(grown), RangeView(clip, {first, last}));
+        }
+        CHECK(grown.num_runs() <= static_cast<int>(std::log2(grown.frames().length())) + 2);
+        if (step % 7 == 0 || grown.frames().length() == F) {
+            CAPTURE(step);
+            const RangeView whole(a, speed, grown.frames());
+            CHECK(glm::length(grown.best_view() - whole.best_view(RangeView::Search::Sweep)) == 0.0);
+            CHECK(glm::length(grown.best_view(RangeView::Search::Sweep) -
+                              grown.best_view(RangeView::Search::BranchAndBound)) == 0.0);
+        }
+    }
+    CHECK(grown.frames() == FrameRange{0, F - 1});
 }
 
 TEST_CASE("Eq. (1): candidates are horizontal; a near-vertical normal falls back to the face") {

@@ -347,3 +347,31 @@ def test_contact_spans_and_settings_errors():
     assert e.value.parameter == "contacts.feet"
     with pytest.raises(TypeError):
         A.foot_contacts(two_feet(100), 120.0)  # feet are needed without a skeleton
+
+
+def test_positions_handed_out_by_the_module_are_read_in_place_with_the_same_results():
+    """Motion.world_positions() arrays are read without a copy (bindings.hpp); a copy, a
+    slice and an edited array must give what the same values give as a fresh array."""
+    m = monaca.synthetic_clip()
+    P = m.world_positions()
+    fresh = np.array(P, copy=True)
+    roles = monaca.detect_roles(m)
+    feet = [roles["left_ankle"], roles["right_ankle"]]
+    H = monaca.character_height(P)
+    assert H == monaca.character_height(fresh)
+    np.testing.assert_array_equal(A.speed_distribution(P, m.fps), A.speed_distribution(fresh, m.fps))
+    np.testing.assert_array_equal(A.joint_displacements(P), A.joint_displacements(fresh))
+    a = A.foot_contacts(P, m.fps, feet, height=H)
+    b = A.foot_contacts(fresh, m.fps, feet, height=H)
+    assert [c.spans for c in a] == [c.spans for c in b]
+    np.testing.assert_array_equal(a[0].speed, b[0].speed)
+    # A slice does not cover the held array: copied, same values.
+    np.testing.assert_array_equal(A.speed_distribution(P[5:40], m.fps),
+                                  A.speed_distribution(fresh[5:40], m.fps))
+    # An edit through the array is what the in-place read sees.
+    P[7, 3, 1] += 0.25
+    fresh[7, 3, 1] += 0.25
+    np.testing.assert_array_equal(A.speed_distribution(P, m.fps), A.speed_distribution(fresh, m.fps))
+    # The array keeps its storage alive after the motion is gone.
+    del m
+    np.testing.assert_array_equal(A.speed_distribution(P, 120.0), A.speed_distribution(fresh, 120.0))

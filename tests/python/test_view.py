@@ -379,3 +379,23 @@ def test_views_and_cuts_on_the_shared_captures(mocap_clip):
         # A walk is seen from the side: Eq. (1) over the clip is within 20° of it.
         v = V.optimal_view(a, S, first)
         assert abs(angle_deg(v, travel) - 90.0) < 20.0
+
+
+def test_positions_handed_out_by_the_module_give_the_plan_and_projection_of_a_copy():
+    """Motion.world_positions() arrays are read in place (bindings.hpp); the cuts, cameras
+    and projections must be those of a fresh copy of the same values, and of a slice."""
+    m, roles, P, S, keys = synthetic()
+    held = m.world_positions()
+    fresh = np.array(held, copy=True)
+    a = V.plan_cuts(held, roles, S, keys, m.fps, monaca.character_height(fresh))
+    b = V.plan_cuts(fresh, roles, S, keys, m.fps, monaca.character_height(fresh))
+    assert [c.frames for c in a.cuts] == [c.frames for c in b.cuts]
+    for x, y in zip(a.cuts, b.cuts):
+        np.testing.assert_array_equal(x.view, y.view)
+        np.testing.assert_array_equal(x.camera.position, y.camera.position)
+    H = monaca.character_height(fresh)
+    cam = a.cuts[0].camera
+    np.testing.assert_array_equal(V.project(held, cam, H), V.project(fresh, cam, H))
+    np.testing.assert_array_equal(V.project(held[10:30], cam, H), V.project(fresh[10:30], cam, H))
+    an, bn = V.analyse_views(held, roles), V.analyse_views(fresh, roles)
+    np.testing.assert_array_equal(an.candidates, bn.candidates)

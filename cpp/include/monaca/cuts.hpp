@@ -80,7 +80,9 @@ double view_angle_deg(const Vec3& a, const Vec3& b);
 /// Eq. (1) over [k_i, k_{i+1}] (inclusive, as the paper's VIEWPOINT(L[i], L[i+1])), kept on
 /// the camera side of the imaginary line. Then, until neither rule applies:
 ///   1. while two adjacent views differ by < min_angle_deg, the pair with the smallest
-///      difference merges and its view is recomputed by Eq. (1) over the merged range;
+///      difference merges (among exactly equal differences, as identical poses give, the
+///      pair showing fewer frames, then the earliest: merges stay balanced) and its view is
+///      recomputed by Eq. (1) over the merged range;
 ///   2. while a cut is shorter than τ (min_duration), the shortest (the earliest of equals)
 ///      merges with its shorter neighbour (the following one on a tie) and its view is
 ///      recomputed.
@@ -92,11 +94,15 @@ double view_angle_deg(const Vec3& a, const Vec3& b);
 /// clip, not mirrored: the imaginary line only keeps cameras consistent with each other.
 /// Each cut's camera is fit_camera over the frames it shows.
 ///
-/// Cost: the per-interval views are O(F log F) in all; each merge recomputes Eq. (1) in
-/// O(L) by merging the two sorted runs (RangeView::merged). Among exactly equal angles the
-/// pair with fewer frames merges first, so a clip of identical poses merges as a balanced
-/// tree (66 ms for 100,000 frames and 1,667 keys). The worst case — every merge growing the
-/// same cut by one interval — is O(K · F): 1.8 s on that clip.
+/// Cost: O(F log F) for the per-interval views; the pair (the cut) each rule picks comes from
+/// a heap, O(log K) per merge instead of a scan of all K; a merge costs about
+/// O(smaller side · log F) plus a branch and bound over the merged range's candidates
+/// (RangeView), so that one cut absorbing its neighbours one at a time is no longer
+/// O(K · F). Measured on the longest shared clip concatenated to 100k / 200k / 400k frames
+/// (593 / 1185 / 2372 keys, all merging into one cut), the views analysed: 54 / 130 / 271 ms,
+/// against 89 / 355 / 1591 ms with the former re-merge and re-sweep of the whole range at
+/// every merge. The cuts and cameras are those of the straightforward loops
+/// (tests/cpp/test_cuts.cpp keeps them as the reference).
 ///
 /// Throws SettingsError for bad settings, fps <= 0, a non-positive height or key frames that
 /// are not strictly increasing inside [0, F − 1] ("keyposes"); InputError for bad speed.

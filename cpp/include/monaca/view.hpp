@@ -10,6 +10,7 @@
 #include "monaca/types.hpp"
 
 #include <array>
+#include <memory>
 #include <vector>
 
 namespace monaca {
@@ -96,64 +97,96 @@ double view_score(const ViewAnalysis& analysis, const std::vector<double>& speed
 
 /// Eq. (1): V(i, j) = argmax over v ∈ {candidates[i..j]} of view_score(v).
 ///
-/// Exact and O(L log L) for a range of L frames, not O(L²): for a horizontal v,
-/// Σ_k |h_k · v| with h_k = a_k S_k (n_k)_horizontal equals v · (2 Σ_{h_k·v > 0} h_k − Σ_k h_k)
-/// once every h_k is folded into the upper half-plane (|h·v| = |−h·v|). With the folded h_k
-/// sorted by angle and prefix sums, each candidate's half-plane sum is one run of the sorted
-/// array, and a sweep over the candidates sorted by angle finds every run with two moving
-/// pointers. So every candidate of the range is scored, as Eq. (1) states; a 100,000-frame
-/// range takes about 20 ms. (Chosen over subsampling candidates or an angular grid because
-/// it loses nothing.)
+/// Exact: every candidate of the range is accounted for, as Eq. (1) states. For a horizontal
+/// v, Σ_k |h_k · v| with h_k = a_k S_k (n_k)_horizontal equals v · (2 Σ_{h_k·v > 0} h_k − Σ_k h_k)
+/// once every h_k is folded into the upper half-plane (|h·v| = |−h·v|); with the folded h_k
+/// sorted by angle, each candidate's half-plane sum is one run of the sorted array. (Chosen
+/// over subsampling candidates or an angular grid because it loses nothing.)
+///
+/// The sums are taken in fixed point (each h_k rounded to a unit of about 2^-60 of the clip's
+/// largest component, added in 128-bit integers), so a candidate's score does not depend on
+/// the order in which the terms are added: a range's view is the same however the range was assembled
+/// (RangeView::merged) and whichever search found it. The winner: among the candidates whose
+/// score is within 1e-12 of the total weight Σ_k |h_k| of the best score, the earliest frame's
+/// (identical poses tie exactly; the earliest keeps cuts stable). O(F) for the clip's
+/// fixed-point unit, then O(L log L) for a range of L frames.
 ///
 /// When every weight a_k S_k in the range is zero (the character is still), the speed is
 /// left out (a_k alone: the widest silhouette); when no frame has a triangle with a
 /// horizontal component (every area zero or every normal vertical), the result is the
-/// normalized mean face direction. Near-equal scores (within 1e-12 of the total weight)
-/// keep the earliest frame's candidate. Returns a unit horizontal vector. Throws InputError
+/// normalized mean face direction. Returns a unit horizontal vector. Throws InputError
 /// for a speed vector of the wrong size or a negative / non-finite speed, SettingsError for a
 /// range outside the clip.
 Vec3 optimal_view(const ViewAnalysis& analysis, const std::vector<double>& speed,
                   FrameRange frames);
 
-/// Eq. (1) over a frame range in a form that merges with the next range in linear time.
-/// Algorithm 3 merges key intervals one pair at a time and recomputes Eq. (1) over each
-/// merged range; re-sorting a growing range at every merge would cost O(K · L log L) on a
-/// clip whose K intervals all merge into one, a merge of sorted runs costs O(L).
+/// Eq. (1) over a frame range in a form that merges with the next range cheaply, for
+/// Algorithm 3 (§5.5), which merges key intervals one pair at a time and recomputes Eq. (1)
+/// over every merged range. When one cut absorbs its neighbours one by one (a long clip of
+/// similar views), re-merging and re-sweeping the whole range at every merge is O(K · F);
+/// here a merge costs about O(smaller side · log F) and the view of the merged range is found
+/// by branch and bound, not by scoring every candidate:
+/// - The frames sit in sorted runs (by angle) of distinct size classes, with fixed-point
+///   prefix sums; a merge concatenates the run lists and merges runs of equal class (the
+///   logarithmic method), so a frame is re-merged at most log2 F times and a range has at
+///   most log2 F + 2 runs. A half-plane sum is one binary search per run.
+/// - Branch and bound over the candidates' angles: over an arc [θ0, θ1], every candidate's
+///   score is at most max_θ u(θ) · V(θ0) + 2 · sin(θ1 − θ0) · W_cross, V(θ0) the signed sum at θ0
+///   and W_cross the weight of the terms whose sign changes inside the arc. The error of that
+///   bound is second order in the arc's width, so the search visits few arcs; an arc is
+///   dropped only when its bound is below the best score found minus the tie tolerance, so
+///   the result is exactly optimal_view's (fixed-point scores make it bit for bit).
 /// `best_view()` of any RangeView equals optimal_view over its frames, bit for bit.
 /// Holds pointers to `analysis` and `speed`, which must outlive it.
 class RangeView {
 public:
+    /// What every RangeView of one clip shares: the clip's arrays and its fixed-point units
+    /// (a function of the whole clip, so that every range quantizes a frame alike).
+    struct Clip {
+        const ViewAnalysis* analysis = nullptr;
+        const std::vector<double>* speed = nullptr;
+        int exponent_weighted = 0;  // unit 2^e of a_k S_k (n_k)_h, and of a_k (n_k)_h
+        int exponent_area = 0;
+    };
+    /// The shared part of a clip's RangeViews, O(F) once. Throws as optimal_view (size).
+    static std::shared_ptr<const Clip> clip(const ViewAnalysis& analysis,
+                                            const std::vector<double>& speed);
+
     /// Throws as optimal_view.
     RangeView(const ViewAnalysis& analysis, const std::vector<double>& speed, FrameRange frames);
+    RangeView(std::shared_ptr<const Clip> clip, FrameRange frames);
     /// The range [a.first, b.last]. `b` must start at a.last (sharing the key frame, as key
     /// intervals do) or at a.last + 1, and come from the same analysis and speed; otherwise
-    /// SettingsError.
+    /// SettingsError. The rvalue form reuses the larger side's storage.
     static RangeView merged(const RangeView& a, const RangeView& b);
+    static RangeView merged(RangeView&& a, RangeView&& b);
 
     FrameRange frames() const { return frames_; }
+    /// How best_view finds the winner: scoring every candidate (a sweep, O(L · runs)), the
+    /// branch and bound, or (Automatic) the sweep below 4096 frames and the search above.
+    /// All three give the same result, bit for bit; the choice is only for speed (and tests).
+    enum class Search { Automatic, Sweep, BranchAndBound };
     /// Eq. (1) over frames(): see optimal_view.
-    Vec3 best_view() const;
+    Vec3 best_view(Search search = Search::Automatic) const;
+    /// Sorted runs held (at most log2(frames) + 2); for tests of the merging.
+    int num_runs() const { return static_cast<int>(runs_.size()); }
+
+    struct Run;  // a sorted run of frames with its prefix sums (defined in view.cpp)
 
 private:
-    struct Item {           // one frame's folded h_k, sorted by (angle, frame)
-        double angle;       // of the folded h, in [0, π)
-        int frame;
-        Vec2 h;             // a_k (n_k)_horizontal, folded (speed not applied)
-        double speed;       // S_3D(k)
-    };
-    struct Candidate {      // one frame's candidate, folded, sorted by (angle, frame)
-        double angle;
-        int frame;
-        Vec2 u;
-    };
     RangeView() = default;
+    void add_run(std::shared_ptr<Run> run);
+    void requantize();
 
-    const ViewAnalysis* analysis_ = nullptr;
-    const std::vector<double>* speed_ = nullptr;
+    std::shared_ptr<const Clip> clip_;
     FrameRange frames_;
-    std::vector<Item> items_;
-    std::vector<Candidate> candidates_;
-    bool any_speed_weight_ = false;  // some item has a_k S_k > 0
+    // Frames [frames_.first, frames_.last − 1] in runs; the last frame apart, so that a range
+    // merged with the next one (which starts with that frame) drops it instead of holding it
+    // twice.
+    std::vector<std::shared_ptr<Run>> runs_;
+    std::shared_ptr<Run> last_;
+    bool any_speed_weight_ = false;  // some frame has a_k S_k > 0: weights a_k S_k, else a_k
+    bool has_items_ = false;         // some frame has a_k (n_k)_h != 0
 };
 
 /// A camera. The 2D coordinates of §5 come from it through `project`. A camera given by
