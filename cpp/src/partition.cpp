@@ -997,10 +997,12 @@ private:
         // (the speeds' rounding, ~1e-7 relative, is far below the estimate's own error).
         seglen_.resize(static_cast<std::size_t>(m) * Wz);
         for (int s = 0; s < m; ++s) {
-            if (type_ == CurveType::CatmullRom && !seg_dirty_[s]) continue;  // as computed before
+            if (type_ == CurveType::CatmullRom && !seg_dirty_[s]) continue;  // as computed before, or memoized
             const NodeTable& nt =
                 node_table(std::clamp((L[s + 1] - L[s] + frames_per_panel - 1) / frames_per_panel, 1, kMaxPanels));
             lengths(&coef_[s * 6 * Wz], nt.t.data(), nt.w.data(), static_cast<int>(nt.t.size()), &seglen_[s * Wz], W);
+            if (type_ == CurveType::CatmullRom && seg_slot_[s] >= 0)
+                std::copy_n(&seglen_[s * Wz], W, &seg_lengths_[static_cast<std::size_t>(seg_slot_[s]) * Wz]);
         }
         D.assign(static_cast<std::size_t>(m), 0.0);
         total_.assign(Wz, 0.0);
@@ -1080,6 +1082,33 @@ private:
             tangent_dirty_[m] = chord_dirty_[m - 1] || tangent_dirty_[m - 1];
         }
         for (int s = 0; s < m; ++s) seg_dirty_[s] = chord_dirty_[s] || tangent_dirty_[s] || tangent_dirty_[s + 1];
+        // A segment's lengths depend on its four knots only (an end segment on three, marked
+        // by −1), so a segment measured before in any placement is copied from the segment
+        // memo instead of being rebuilt: the searches keep revisiting the same few knots.
+        seglen_.resize(static_cast<std::size_t>(m) * Wz);
+        seg_slot_.assign(static_cast<std::size_t>(m), -1);
+        if (seg_keys_.empty()) {
+            seg_keys_.assign(kSegSlots * 4, -2);
+            seg_lengths_.resize(kSegSlots * Wz);
+        }
+        for (int s = 0; s < m; ++s) {
+            if (!seg_dirty_[s]) continue;
+            const int k0 = s == 0 ? -1 : L[s - 1], k3 = s + 1 == m ? -1 : L[s + 2];
+            std::uint32_t h = 2166136261u;
+            for (int k : {k0, L[s], L[s + 1], k3}) h = (h ^ static_cast<std::uint32_t>(k)) * 16777619u;
+            const std::size_t slot = (h ^ (h >> 15)) & (kSegSlots - 1);
+            int* key = &seg_keys_[slot * 4];
+            if (key[0] == k0 && key[1] == L[s] && key[2] == L[s + 1] && key[3] == k3) {
+                std::copy_n(&seg_lengths_[slot * Wz], W, &seglen_[s * Wz]);
+                seg_dirty_[s] = 0;  // nor its speed polynomial
+                continue;
+            }
+            key[0] = k0;
+            key[1] = L[s];
+            key[2] = L[s + 1];
+            key[3] = k3;
+            seg_slot_[s] = static_cast<int>(slot);  // filled once measured
+        }
 
         for (int s = 0; s < m; ++s) {
             if (!chord_dirty_[s]) continue;
@@ -1434,6 +1463,10 @@ private:
     std::vector<int> est_frames_;
     int est_fpp_ = 0;
     std::vector<double> edu_;
+    // The segment memo (estimate_catmull_rom): knots (s − 1, s, s + 1, s + 2) → lengths.
+    static constexpr std::size_t kSegSlots = 2048;
+    std::vector<int> seg_keys_, seg_slot_;
+    std::vector<float> seg_lengths_;
     std::vector<char> knot_dirty_, chord_dirty_, tangent_dirty_, seg_dirty_;
     std::vector<double> total_;
     // curvature(): the cubics of the last placement asked about.
