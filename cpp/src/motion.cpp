@@ -2,7 +2,6 @@
 
 #include "monaca/bvh.hpp"  // BvhLimits
 #include "monaca/error.hpp"
-#include "monaca/huge_pages.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -94,13 +93,7 @@ void forward_kinematics(const Motion& motion, Positions* positions, Rotations* r
         offset[static_cast<std::size_t>(j)] = sk.joint(j).offset;
         slot[static_cast<std::size_t>(j)] = motion.translation_slot(j);
     }
-    // Filled frame by frame, on huge pages where Linux offers them (huge_pages.hpp): an
-    // hour of a 31-joint capture is 0.3 GB that would otherwise be faulted in 4 KB at a time.
-    Positions pos;
-    pos.num_frames = F;
-    pos.num_joints = J;
-    reserve_huge(pos.data, static_cast<std::size_t>(F) * static_cast<std::size_t>(J));
-    pos.data.resize(static_cast<std::size_t>(F) * static_cast<std::size_t>(J));
+    Positions pos(F, J);
     // World rotations of every frame only when asked for: world_positions alone would
     // otherwise hold F × J quaternions it throws away (0.4 GB for an hour of 31 joints).
     Rotations rot(rotations ? F : 0, J);
