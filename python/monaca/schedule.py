@@ -11,9 +11,10 @@ working rate ``source.fps`` (120 by default); ``out_frame`` counts at ``fps_out`
 
 from __future__ import annotations
 
+import copy
 import json
 import os
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Tuple
 
 from . import _core
@@ -112,12 +113,34 @@ class Schedule:
 
     # --- the file -------------------------------------------------------------------------
     def to_dict(self) -> Dict[str, Any]:
-        d = asdict(self)
-        d = {"format": "monaca.schedule", "version": 1, **d}
-        d["notices"] = list(self.notices)
-        for iv in d["intervals"]:
-            iv["omitted"] = list(iv["omitted"]) if iv["omitted"] is not None else None
-        return d
+        # Field by field rather than dataclasses.asdict, whose recursive deep copy took 0.2 s
+        # of the 0.33 s to write the 22,000 drawings of an hour's schedule.
+        def fields_of(obj) -> Dict[str, Any]:
+            return {f: getattr(obj, f) for f in obj.__dataclass_fields__}
+
+        intervals = []
+        for iv in self.intervals:
+            d = fields_of(iv)
+            d["inbetweens"] = list(iv.inbetweens)
+            d["obake"] = list(iv.obake)
+            d["omitted"] = list(iv.omitted) if iv.omitted is not None else None
+            intervals.append(d)
+        names = tuple(Drawing.__dataclass_fields__)
+        return {
+            "format": "monaca.schedule",
+            "version": 1,
+            "source": fields_of(self.source),
+            "fps_out": self.fps_out,
+            "method": self.method,
+            "keyposes": list(self.keyposes),
+            "intervals": intervals,
+            "drawings": [dict(zip(names, (getattr(dr, n) for n in names))) for dr in self.drawings],
+            "cuts": [{"out_start": c.out_start, "out_end": c.out_end,
+                      "camera": {k: (list(v) if isinstance(v, tuple) else v) for k, v in fields_of(c.camera).items()}}
+                     for c in self.cuts],
+            "settings": copy.deepcopy(self.settings),
+            "notices": list(self.notices),
+        }
 
     def to_json(self) -> str:
         """The schedule file's text, in the core's canonical layout (validated)."""

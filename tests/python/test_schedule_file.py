@@ -1,0 +1,20 @@
+"""The schedule file written from Python is the core's canonical text and reads back equal
+(spec §6), on every shared clip (cuts on, several cuts, fast intervals with obake)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import monaca
+from monaca import _core
+
+
+def test_schedule_round_trip(mocap_clip: Path, tmp_path: Path) -> None:
+    r = monaca.convert(monaca.read_bvh(str(mocap_clip)), **{"cuts.min_duration": 0.5})
+    text = r.schedule.to_json()
+    assert text == _core.normalize_schedule(text, "<again>")
+    path = tmp_path / "s.json"
+    monaca.write_schedule(r.schedule, str(path))
+    back = monaca.read_schedule(str(path))
+    assert back == r.schedule
+    assert back.to_dict() == r.schedule.to_dict()
