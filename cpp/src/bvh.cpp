@@ -438,6 +438,35 @@ namespace {
 
 void append_number(std::string& out, double v) {
     if (std::abs(v) < 5e-7) v = 0.0;  // no "-0.000000"
+    // Fast path, the same text as to_chars below: v·1e6 carries one rounding (relative
+    // 2^-53: under 1.2e-5 of a unit for |v| < 1e5, i.e. degrees and centimetres), so unless
+    // its fraction lies within 1e-4 of a half its nearest integer is the correctly rounded
+    // sixth decimal. An hour's BVH holds ten million numbers, and to_chars' exact fixed
+    // notation is several times slower.
+    const double scaled = v * 1e6;
+    if (std::abs(v) < 1e5) {
+        const double whole = std::floor(scaled), frac = scaled - whole;
+        if (std::abs(frac - 0.5) > 1e-4) {
+            long long q = static_cast<long long>(whole) + (frac > 0.5 ? 1 : 0);
+            char buf[32];
+            char* e = buf + sizeof buf;
+            char* p = e;
+            const bool negative = q < 0;
+            unsigned long long u = negative ? 0ull - static_cast<unsigned long long>(q) : static_cast<unsigned long long>(q);
+            for (int d = 0; d < 6; ++d) {
+                *--p = static_cast<char>('0' + u % 10);
+                u /= 10;
+            }
+            *--p = '.';
+            do {
+                *--p = static_cast<char>('0' + u % 10);
+                u /= 10;
+            } while (u != 0);
+            if (negative) *--p = '-';
+            out.append(p, e);
+            return;
+        }
+    }
     char buf[320];  // fixed notation of the largest double: 309 digits, sign, point, 6 decimals
     auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 6);
     out.append(buf, r.ptr);

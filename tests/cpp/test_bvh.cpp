@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <charconv>
 #include <fstream>
+#include <random>
 
 using namespace monaca;
 namespace fs = std::filesystem;
@@ -119,6 +121,30 @@ TEST_CASE("write_bvh is atomic and reports unwritable paths") {
         CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
     fs::remove_all(dir);
     CHECK_THROWS_AS(read_bvh((dir / "nope.bvh").string()), IoError);
+}
+
+TEST_CASE("numbers are written as to_chars' correctly rounded fixed notation, 6 decimals") {
+    // format_bvh's fast formatter must give the exact text: random values over the ranges a
+    // BVH holds, the halfway cases of the sixth decimal, and values beyond the fast path.
+    std::mt19937_64 rng(7);
+    std::vector<double> values = {0.0, 1.0, -1.0, 0.5e-6, -0.5e-6, 1.5e-6, -1.5e-6, 2.5e-6, 0.0000015, 123.4565,
+                                  99999.9999995, -99999.9999995, 1e5, 1e9, -3.25e7, 359.9999995};
+    std::uniform_real_distribution<double> angle(-720.0, 720.0), small(-1e-3, 1e-3), big(-2e5, 2e5);
+    for (int i = 0; i < 25000; ++i) values.push_back(i % 3 == 0 ? angle(rng) : i % 3 == 1 ? small(rng) : big(rng));
+    for (int i = -2000; i <= 2000; ++i) values.push_back((i + 0.5) * 1e-6);  // exact-looking halves
+    for (double v : values) {
+        Motion m = parse_bvh(monaca_test::small_bvh(1));
+        std::vector<Joint> joints = m.skeleton().joints();
+        joints.front().offset = Vec3(v, 0.0, 0.0);
+        const Motion w(Skeleton(joints), m.fps(), m.rotations(), m.translated_joints(), m.translations(), m.convention());
+        const std::string text = format_bvh(w);
+        const std::size_t at = text.find("OFFSET ") + 7;
+        const std::string got = text.substr(at, text.find(' ', at) - at);
+        double x = std::abs(v) < 5e-7 ? 0.0 : v;
+        char buf[400];
+        const auto r = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::fixed, 6);
+        REQUIRE_MESSAGE(got == std::string(buf, r.ptr), v);
+    }
 }
 
 TEST_CASE("format_bvh refuses joint names that would not read back, and writes nothing") {
