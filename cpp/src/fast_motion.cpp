@@ -3,7 +3,9 @@
 #include "monaca/error.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <numeric>
 
 namespace monaca {
@@ -84,6 +86,14 @@ FastMotionResult apply_fast_motion(const Positions2D& c, int count, const FastMo
         b = base.frames[static_cast<std::size_t>(base.fastest_segment) + 1];
     }
     const std::vector<double> speed = interval_speed(c);
+    // decelerating() per part, remembered: widening moves one end of the span at a time, so
+    // successive layouts usually share one part (its Algorithm 2 run is the costly step).
+    std::map<std::array<int, 3>, std::vector<int>> parts;
+    auto part = [&](int lo, int hi, int n) -> const std::vector<int>& {
+        auto it = parts.find({lo, hi, n});
+        if (it == parts.end()) it = parts.emplace(std::array<int, 3>{lo, hi, n}, decelerating(c, lo, hi, n, true, is, w)).first;
+        return it->second;
+    };
     auto layout = [&](int lo, int hi) {
         // In-betweens bounding the span count toward `count`; the rest are shared by duration.
         int inner = count - (lo > 0 ? 1 : 0) - (hi < N ? 1 : 0);
@@ -96,10 +106,10 @@ FastMotionResult apply_fast_motion(const Positions2D& c, int count, const FastMo
         int n_after = std::clamp(inner - n_before, 0, std::max(0, after_len - 1));
         n_before = std::clamp(inner - n_after, 0, std::max(0, before_len - 1));
         std::vector<int> frames{0};
-        for (int f : decelerating(c, 0, lo, n_before, true, is, w)) frames.push_back(f);
+        for (int f : part(0, lo, n_before)) frames.push_back(f);
         if (lo > 0) frames.push_back(lo);
         if (hi < N) frames.push_back(hi);
-        for (int f : decelerating(c, hi, N, n_after, true, is, w)) frames.push_back(f);
+        for (int f : part(hi, N, n_after)) frames.push_back(f);
         frames.push_back(N);
         return frames;
     };
