@@ -2,6 +2,7 @@
 
 #include "monaca/bvh.hpp"  // BvhLimits
 #include "monaca/error.hpp"
+#include "parallel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -83,8 +84,12 @@ Motion Motion::select_frames(const std::vector<int>& frames, double fps) const {
     return Motion(skeleton_, fps, std::move(rot), translated_joints_, std::move(tr), convention_);
 }
 
-void forward_kinematics(const Motion& motion, Positions* positions, Rotations* rotations) {
-    const int F = motion.num_frames(), J = motion.num_joints();
+namespace {
+
+// Forward kinematics of frames [first, last) into pos (and rot when not null); every frame
+// on its own, so ranges can run on separate threads.
+void fk_frames(const Motion& motion, int first, int last, Positions& pos, Rotations* rot) {
+    const int J = motion.num_joints();
     const Skeleton& sk = motion.skeleton();
     std::vector<int> parent = sk.parents();
     std::vector<Vec3> offset(static_cast<std::size_t>(J));
@@ -93,18 +98,16 @@ void forward_kinematics(const Motion& motion, Positions* positions, Rotations* r
         offset[static_cast<std::size_t>(j)] = sk.joint(j).offset;
         slot[static_cast<std::size_t>(j)] = motion.translation_slot(j);
     }
-    Positions pos(F, J);
     // World rotations of every frame only when asked for: world_positions alone would
     // otherwise hold F × J quaternions it throws away (0.4 GB for an hour of 31 joints).
-    Rotations rot(rotations ? F : 0, J);
-    std::vector<Quat> scratch(rotations ? 0 : static_cast<std::size_t>(J));
+    std::vector<Quat> scratch(rot ? 0 : static_cast<std::size_t>(J));
     const Rotations& local = motion.rotations();
     const Positions& tr = motion.translations();
-    for (int f = 0; f < F; ++f) {
+    for (int f = first; f < last; ++f) {
         const Quat* lq = local.frame(f);
         const Vec3* lt = tr.frame(f);
         Vec3* wp = pos.frame(f);
-        Quat* wq = rotations ? rot.frame(f) : scratch.data();
+        Quat* wq = rot ? rot->frame(f) : scratch.data();
         for (int j = 0; j < J; ++j) {
             const std::size_t u = static_cast<std::size_t>(j);
             const Vec3 t = slot[u] >= 0 ? lt[slot[u]] : offset[u];
@@ -118,6 +121,15 @@ void forward_kinematics(const Motion& motion, Positions* positions, Rotations* r
             }
         }
     }
+}
+
+}  // namespace
+
+void forward_kinematics(const Motion& motion, Positions* positions, Rotations* rotations) {
+    const int F = motion.num_frames(), J = motion.num_joints();
+    Positions pos(F, J);
+    Rotations rot(rotations ? F : 0, J);
+    fk_frames(motion, 0, F, pos, rotations ? &rot : nullptr);
     if (positions) *positions = std::move(pos);
     if (rotations) *rotations = std::move(rot);
 }
@@ -126,6 +138,14 @@ Positions world_positions(const Motion& motion) {
     Positions p;
     forward_kinematics(motion, &p, nullptr);
     return p;
+}
+
+Positions world_positions(const Motion& motion, int threads) {
+    require_range("threads", threads, 0, 256);
+    Positions pos(motion.num_frames(), motion.num_joints());
+    detail::parallel_chunks(motion.num_frames(), threads, 4096,
+                            [&](int first, int last) { fk_frames(motion, first, last, pos, nullptr); });
+    return pos;
 }
 
 Rotations world_rotations(const Motion& motion) {

@@ -6,6 +6,7 @@
 #include "monaca/fast_motion.hpp"
 #include "monaca/timing.hpp"
 #include "monaca/view.hpp"
+#include "parallel.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -58,39 +59,6 @@ struct IntervalJob {
     int max_count = 0;
 };
 
-/// Calls body(0 … count − 1) on min(threads, count) threads (0 = the hardware's count), each
-/// taking the next index; an exception stops the others from starting new indices, and the
-/// one of the lowest index is rethrown, so errors are the same as in a serial run.
-template <class Body>
-void parallel_for(int count, int threads, const Body& body) {
-    if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    threads = std::min(threads, count);
-    if (threads <= 1) {
-        for (int i = 0; i < count; ++i) body(i);
-        return;
-    }
-    std::atomic<int> next{0};
-    std::atomic<bool> failed{false};
-    std::vector<std::exception_ptr> errors(static_cast<std::size_t>(count));
-    const auto work = [&] {
-        for (int i; !failed.load(std::memory_order_relaxed) && (i = next.fetch_add(1)) < count;) {
-            try {
-                body(i);
-            } catch (...) {
-                errors[static_cast<std::size_t>(i)] = std::current_exception();
-                failed = true;
-            }
-        }
-    };
-    std::vector<std::thread> pool;
-    pool.reserve(static_cast<std::size_t>(threads) - 1);
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (std::thread& t : pool) t.join();
-    for (const std::exception_ptr& e : errors)
-        if (e) std::rethrow_exception(e);
-}
-
 }  // namespace
 
 ConversionResult convert(const Motion& input, const Settings& settings, const std::string& source_path, int threads) {
@@ -131,7 +99,7 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
     const double fps = m.fps();
     const int F = m.num_frames();
     lap("working rate");
-    an.world = world_positions(m);
+    an.world = world_positions(m, threads);
     lap("forward kinematics");
     an.height = character_height(an.world);
     if (!(an.height > 0.0))
@@ -201,14 +169,17 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
     // The end key is the next interval's start key too: `projected` keeps the next one's view
     // of it, `interval_ends` this one's, so that an interval before a cut is measured (§5.1's
     // D, the DTW count) wholly through its own camera.
+    // Intervals in parallel: interval i writes frames a..b−1 and its row of interval_ends,
+    // the last one frame b too, so no two write the same frame.
     an.interval_ends = Positions2D(K, m.num_joints());
-    for (int i = 0; i < K; ++i) {
+    detail::parallel_for(K, threads, [&](int i) {
         const Camera& cam = an.cut_plan.cuts[static_cast<std::size_t>(cut_of_interval[static_cast<std::size_t>(i)])].camera;
         const int a = keys[static_cast<std::size_t>(i)], b = keys[static_cast<std::size_t>(i) + 1];
         const Positions2D p = project(slice(an.world, a, b), cam, H);
-        std::copy(p.data.begin(), p.data.end(), an.projected.frame(a));
+        const int keep = i + 1 == K ? b - a + 1 : b - a;
+        std::copy(p.frame(0), p.frame(0) + static_cast<std::ptrdiff_t>(keep) * m.num_joints(), an.projected.frame(a));
         std::copy(p.frame(b - a), p.frame(b - a) + m.num_joints(), an.interval_ends.frame(i));
-    }
+    });
     if (first > 0) std::copy(an.projected.frame(first), an.projected.frame(first) + m.num_joints(), an.projected.frame(0));
 
     lap("projection");
@@ -285,7 +256,7 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
     // weighting and the slots are fixed, and they are most of a conversion's cost (§5.1–5.3
     // per interval): they run on `threads` workers, each taking the next interval, and every
     // result lands in its interval's place, so the output does not depend on the count.
-    parallel_for(K, threads, [&](int i) {
+    detail::parallel_for(K, threads, [&](int i) {
         const std::size_t u = static_cast<std::size_t>(i);
         const IntervalJob& job = jobs[u];
         const int a = keys[u], b = keys[u + 1], N = b - a;

@@ -98,3 +98,16 @@ TEST_CASE("Motion rejects non-finite data naming the frame and joint") {
         CHECK(w.find(m.skeleton().joint(3).name) != std::string::npos);
     }
 }
+
+TEST_CASE("world_positions on several threads equals the serial result to the bit") {
+    const Motion m = parse_bvh(monaca_test::small_bvh(9001));
+    const Positions serial = world_positions(m);
+    for (int threads : {1, 2, 3, 0}) {
+        CAPTURE(threads);
+        const Positions p = world_positions(m, threads);
+        CHECK(p.num_frames == serial.num_frames);
+        CHECK(p.data == serial.data);
+    }
+    CHECK_THROWS_AS(world_positions(m, -1), SettingsError);
+    CHECK_THROWS_AS(world_positions(m, 257), SettingsError);
+}
