@@ -561,6 +561,7 @@ public:
     double curvature(const std::vector<int>& L, int i) {
         if (type_ == CurveType::Linear || still()) return 0.0;
         const int m = static_cast<int>(L.size()) - 1, A = active();
+        if (type_ == CurveType::CatmullRom) return curvature_catmull_rom(L, i);
         if (L != curve_frames_) {  // the callers ask for both ends of a segment in turn
             prepare_knots(L);
             curve_cubics_.resize(static_cast<std::size_t>(A) * m);
@@ -575,6 +576,45 @@ public:
             const int seg = std::min(i, m - 1);
             const double u = i < m ? 0.0 : 1.0, h = static_cast<double>(L[seg + 1] - L[seg]);
             const Cubic& c = curve_cubics_[static_cast<std::size_t>(a) * m + seg];
+            const Vec2 v = (c.c1 + u * (2.0 * c.c2 + 3.0 * u * c.c3)) / h;
+            const Vec2 acc = (2.0 * c.c2 + 6.0 * u * c.c3) / (h * h);
+            const double sp = glm::length(v);
+            const double cube = sp * sp * sp;
+            if (cube > 0.0) sum += weight_[a] * std::abs(v.x * acc.y - v.y * acc.x) / cube * path_[a];
+        }
+        return sum;
+    }
+
+    /// curvature() for Catmull-Rom from the one cubic it reads, built from the (at most four)
+    /// knots that cubic depends on, with build()'s expressions: the same value, without
+    /// building every segment of every joint after each move of the widening steps.
+    double curvature_catmull_rom(const std::vector<int>& L, int i) const {
+        const int m = static_cast<int>(L.size()) - 1;
+        const int seg = std::min(i, m - 1);
+        const double u = i < m ? 0.0 : 1.0, h = static_cast<double>(L[seg + 1] - L[seg]);
+        double sum = 0.0;
+        for (int a = 0; a < active(); ++a) {
+            auto P = [&](int k) -> const Vec2& { return at(a, L[k]); };
+            auto du = [&](int k) { return std::sqrt(glm::length(P(k + 1) - P(k))); };
+            auto slope = [&](int k) {
+                const Vec2 chord = P(k + 1) - P(k);
+                const double d = std::sqrt(glm::length(chord));
+                return d > 0.0 ? chord / d : Vec2(0.0);
+            };
+            auto inner = [&](int k) {  // tangent at an interior knot
+                const double d0 = du(k - 1), d1 = du(k), total = d0 + d1;
+                return total > 0.0 ? (d1 * slope(k - 1) + d0 * slope(k)) / total : Vec2(0.0);
+            };
+            auto tangent = [&](int k) {
+                if (m == 1) return slope(0);
+                if (k == 0) return 1.5 * slope(0) - 0.5 * inner(1);
+                if (k == m) return 1.5 * slope(m - 1) - 0.5 * inner(m - 1);
+                return inner(k);
+            };
+            const Vec2 p0 = P(seg), p1 = P(seg + 1);
+            const double d = du(seg);
+            const Vec2 t0 = d * tangent(seg), t1 = d * tangent(seg + 1);
+            const Cubic c{p0, t0, 3.0 * (p1 - p0) - 2.0 * t0 - t1, 2.0 * (p0 - p1) + t0 + t1};
             const Vec2 v = (c.c1 + u * (2.0 * c.c2 + 3.0 * u * c.c3)) / h;
             const Vec2 acc = (2.0 * c.c2 + 6.0 * u * c.c3) / (h * h);
             const double sp = glm::length(v);
