@@ -177,7 +177,7 @@ def convert(motion, settings: Optional[Settings] = None, *, source_path: str = "
     s = (settings or Settings()).copy(**overrides)
     out = _core.convert(motion, s.to_json(), str(source_path), int(threads))
     return ConversionResult(
-        schedule=Schedule.from_json(out["schedule"], "<conversion>"),
+        schedule=Schedule._from_canonical(out["schedule"]),  # the core's own canonical text
         motion=out["motion"],
         drawings=out["drawings"],
         working=out["working"],

@@ -144,12 +144,24 @@ class Schedule:
 
     def to_json(self) -> str:
         """The schedule file's text, in the core's canonical layout (validated)."""
+        # A schedule read from canonical text writes that text again, unless its one mutable
+        # part (the settings dict) has changed since: an hour's schedule is 5 MB.
+        cached = self.__dict__.get("_canonical")
+        if cached is not None and cached[1] == self.settings:
+            return cached[0]
         return _core.normalize_schedule(json.dumps(self.to_dict()), "<schedule>")
 
     @classmethod
     def from_json(cls, text: str, source_name: str = "<string>") -> "Schedule":
         """Parses and validates schedule JSON (raises ParseError naming the field and line)."""
-        return cls._from_dict(json.loads(_core.normalize_schedule(text, source_name)))
+        return cls._from_canonical(_core.normalize_schedule(text, source_name))
+
+    @classmethod
+    def _from_canonical(cls, text: str) -> "Schedule":
+        # `text` is the core's canonical, validated layout (normalize_schedule or convert).
+        sch = cls._from_dict(json.loads(text))
+        object.__setattr__(sch, "_canonical", (text, copy.deepcopy(sch.settings)))
+        return sch
 
     @classmethod
     def _from_dict(cls, d: Dict[str, Any]) -> "Schedule":

@@ -18,3 +18,13 @@ def test_schedule_round_trip(mocap_clip: Path, tmp_path: Path) -> None:
     back = monaca.read_schedule(str(path))
     assert back == r.schedule
     assert back.to_dict() == r.schedule.to_dict()
+
+
+def test_edited_settings_are_written(tmp_path: Path) -> None:
+    # The text a schedule was read from is reused only while its settings are unchanged.
+    r = monaca.convert(monaca.synthetic_clip())
+    before = r.schedule.to_json()
+    r.schedule.settings["timing"]["koma"] = 2 if r.schedule.settings["timing"]["koma"] != 2 else 3
+    after = r.schedule.to_json()
+    assert after != before
+    assert monaca.Schedule.from_json(after).settings == r.schedule.settings
