@@ -1,6 +1,7 @@
 #include "monaca/bvh.hpp"
 
 #include "monaca/error.hpp"
+#include "parallel.hpp"
 
 #include <algorithm>
 #include <array>
@@ -436,7 +437,8 @@ Motion read_bvh(const std::string& path, const BvhReadOptions& options) {
 
 namespace {
 
-void append_number(std::string& out, double v) {
+// Writes v in fixed notation with 6 decimals at p (at most 330 chars); returns the end.
+char* write_number(char* p, double v) {
     if (std::abs(v) < 5e-7) v = 0.0;  // no "-0.000000"
     // Fast path, the same text as to_chars below: v·1e6 carries one rounding (relative
     // 2^-53: under 1.2e-5 of a unit for |v| < 1e5, i.e. degrees and centimetres), so unless
@@ -447,29 +449,33 @@ void append_number(std::string& out, double v) {
     if (std::abs(v) < 1e5) {
         const double whole = std::floor(scaled), frac = scaled - whole;
         if (std::abs(frac - 0.5) > 1e-4) {
-            long long q = static_cast<long long>(whole) + (frac > 0.5 ? 1 : 0);
+            const long long q = static_cast<long long>(whole) + (frac > 0.5 ? 1 : 0);
             char buf[32];
             char* e = buf + sizeof buf;
-            char* p = e;
+            char* b = e;
             const bool negative = q < 0;
             unsigned long long u = negative ? 0ull - static_cast<unsigned long long>(q) : static_cast<unsigned long long>(q);
             for (int d = 0; d < 6; ++d) {
-                *--p = static_cast<char>('0' + u % 10);
+                *--b = static_cast<char>('0' + u % 10);
                 u /= 10;
             }
-            *--p = '.';
+            *--b = '.';
             do {
-                *--p = static_cast<char>('0' + u % 10);
+                *--b = static_cast<char>('0' + u % 10);
                 u /= 10;
             } while (u != 0);
-            if (negative) *--p = '-';
-            out.append(p, e);
-            return;
+            if (negative) *--b = '-';
+            std::memcpy(p, b, static_cast<std::size_t>(e - b));
+            return p + (e - b);
         }
     }
-    char buf[320];  // fixed notation of the largest double: 309 digits, sign, point, 6 decimals
-    auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 6);
-    out.append(buf, r.ptr);
+    // fixed notation of the largest double: 309 digits, sign, point, 6 decimals
+    return std::to_chars(p, p + 330, v, std::chars_format::fixed, 6).ptr;
+}
+
+void append_number(std::string& out, double v) {
+    char buf[336];
+    out.append(buf, write_number(buf, v));
 }
 
 void write_joint(std::string& out, const Skeleton& sk, int j, int depth, std::vector<int>& order) {
@@ -531,38 +537,57 @@ std::string format_bvh(const Motion& motion) {
     out.append(buf, r.ptr);
     out += '\n';
     // Euler angles are unwrapped frame to frame (±360°) so players that interpolate between
-    // frames do not spin; the pose is unchanged.
-    std::vector<std::array<double, 3>> prev(static_cast<std::size_t>(J));
-    for (int f = 0; f < F; ++f) {
-        bool first = true;
-        for (int j : order) {
-            const Joint& jt = sk.joint(j);
-            if (jt.channels.empty()) continue;
-            double deg[3] = {0, 0, 0};
-            if (jt.has_rotation_channels()) {
-                quat_to_euler(jt.rotation_order, motion.rotations().at(f, j), deg);
-                for (int a = 0; a < 3; ++a) {
-                    if (f > 0) {
-                        const double p = prev[static_cast<std::size_t>(j)][a];
-                        deg[a] += 360.0 * std::round((p - deg[a]) / 360.0);
-                    }
-                    prev[static_cast<std::size_t>(j)][a] = deg[a];
-                }
+    // frames do not spin; the pose is unchanged. The angles (trigonometry) and the text (the
+    // bulk: an hour is 80 MB) are made for ranges of frames on all CPUs; only the unwrapping,
+    // which carries from frame to frame, runs in order. The text is the same as one pass's.
+    std::vector<int> rotated;  // joints with rotation channels, in `order`
+    for (int j : order)
+        if (sk.joint(j).has_rotation_channels()) rotated.push_back(j);
+    const std::size_t R = rotated.size();
+    std::vector<std::array<double, 3>> euler(static_cast<std::size_t>(F) * R);
+    const int threads = F >= 20000 ? 0 : 1;  // short clips: not worth a thread
+    detail::parallel_chunks(F, threads, 4096, [&](int first, int last) {
+        for (int f = first; f < last; ++f)
+            for (std::size_t r = 0; r < R; ++r) {
+                const int j = rotated[r];
+                quat_to_euler(sk.joint(j).rotation_order, motion.rotations().at(f, j), euler[static_cast<std::size_t>(f) * R + r].data());
             }
-            const Vec3 t = motion.local_translation(f, j);
-            int r_i = 0;
-            for (Channel c : jt.channels) {
-                if (!first) out += ' ';
-                first = false;
-                if (c <= Channel::Zposition) {
-                    append_number(out, t[static_cast<int>(c)]);
-                } else {
-                    append_number(out, deg[r_i++]);
-                }
-            }
+    });
+    for (int f = 1; f < F; ++f)
+        for (std::size_t r = 0; r < R; ++r) {
+            std::array<double, 3>& deg = euler[static_cast<std::size_t>(f) * R + r];
+            const std::array<double, 3>& p = euler[static_cast<std::size_t>(f - 1) * R + r];
+            for (int a = 0; a < 3; ++a) deg[a] += 360.0 * std::round((p[a] - deg[a]) / 360.0);
         }
-        out += '\n';
-    }
+    const int chunks = threads == 1 ? 1 : std::max(1, std::min(64, F / 4096));
+    std::vector<std::string> text(static_cast<std::size_t>(chunks));
+    detail::parallel_for(chunks, threads, [&](int c) {
+        const int first = static_cast<int>(static_cast<long long>(F) * c / chunks);
+        const int last = static_cast<int>(static_cast<long long>(F) * (c + 1) / chunks);
+        std::string& t = text[static_cast<std::size_t>(c)];
+        t.reserve(static_cast<std::size_t>(last - first) * static_cast<std::size_t>(sk.num_channels()) * 11);
+        std::vector<char> line(static_cast<std::size_t>(sk.num_channels()) * 332 + 1);  // a frame's line
+        for (int f = first; f < last; ++f) {
+            char* p = line.data();
+            bool first_value = true;
+            std::size_t r = 0;
+            for (int j : order) {
+                const Joint& jt = sk.joint(j);
+                if (jt.channels.empty()) continue;
+                const double* deg = jt.has_rotation_channels() ? euler[static_cast<std::size_t>(f) * R + r++].data() : nullptr;
+                const Vec3 tr = motion.local_translation(f, j);
+                int r_i = 0;
+                for (Channel ch : jt.channels) {
+                    if (!first_value) *p++ = ' ';
+                    first_value = false;
+                    p = write_number(p, ch <= Channel::Zposition ? tr[static_cast<int>(ch)] : deg[r_i++]);
+                }
+            }
+            *p++ = '\n';
+            t.append(line.data(), p);
+        }
+    });
+    for (const std::string& t : text) out += t;
     return out;
 }
 
