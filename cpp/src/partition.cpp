@@ -593,14 +593,19 @@ public:
         const int seg = std::min(i, m - 1);
         const double u = i < m ? 0.0 : 1.0, h = static_cast<double>(L[seg + 1] - L[seg]);
         double sum = 0.0;
+        // The chords the cubic needs: seg − 1 … seg + 1 (the end tangents look one further in).
+        const int c_lo = std::max(0, seg - 1), c_hi = std::min(m - 1, seg + 1);
+        double dus[3];
+        Vec2 slopes[3];
         for (int a = 0; a < active(); ++a) {
             auto P = [&](int k) -> const Vec2& { return at(a, L[k]); };
-            auto du = [&](int k) { return std::sqrt(glm::length(P(k + 1) - P(k))); };
-            auto slope = [&](int k) {
+            for (int k = c_lo; k <= c_hi; ++k) {
                 const Vec2 chord = P(k + 1) - P(k);
-                const double d = std::sqrt(glm::length(chord));
-                return d > 0.0 ? chord / d : Vec2(0.0);
-            };
+                dus[k - c_lo] = std::sqrt(glm::length(chord));
+                slopes[k - c_lo] = dus[k - c_lo] > 0.0 ? chord / dus[k - c_lo] : Vec2(0.0);
+            }
+            auto du = [&](int k) { return dus[k - c_lo]; };
+            auto slope = [&](int k) { return slopes[k - c_lo]; };
             auto inner = [&](int k) {  // tangent at an interior knot
                 const double d0 = du(k - 1), d1 = du(k), total = d0 + d1;
                 return total > 0.0 ? (d1 * slope(k - 1) + d0 * slope(k)) / total : Vec2(0.0);
