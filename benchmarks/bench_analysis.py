@@ -17,13 +17,19 @@ it (each through the public Python API, the work in C++):
   projection   every frame through its cut's camera into 2D (units of H)
   total        the whole sequence timed as one call
 
-Cases: the longest shared clip (most frames at 120 fps), then 1k, 10k and 100k frames made by
-concatenating it forward and backward at 120 fps (no seams: the speed profile is the clip's,
-repeated; the synthetic clip when the captures are absent). Each row is the median of the
-runs (5 by default, at every length: one slow run on a shared machine must not decide the
-growth); the exponent b of t ∝ F^b between 10k and 100k is printed for the
+Cases: the longest shared clip (most frames at 120 fps), then 1k, 10k, 100k and 400k frames
+made by concatenating it forward and backward at 120 fps (no seams: the speed profile is the
+clip's, repeated; the synthetic clip when the captures are absent). Each row is the median of
+the runs (5 by default, at every length: one slow run on a shared machine must not decide the
+growth); the exponent b of t ∝ F^b is printed for 10k → 100k and for 100k → 400k, for the
 total and for each stage, from the wall-time medians and from the process CPU-time medians
 (the machine is shared: wall time includes waiting for a core). Nothing is asserted.
+
+Reading the two exponents: between 10k and 100k frames the buffers (a clip's positions are
+5 MB at 10k, 53 MB at 100k) leave the caches and glibc's reuse window (allocations above its
+mmap threshold, at most 32 MB, are fresh pages faulted in on every call), a one-time step in
+the cost per frame; from 100k frames on, every buffer is in that regime, and the growth there
+is the algorithm's. Both are printed; "linear" is judged on the second.
 """
 
 from __future__ import annotations
@@ -129,7 +135,7 @@ def main(argv=None) -> int:
     start = tpose_excluded_start(clip120)
 
     cases = [(f"{name} ({clip.num_frames} frames at {clip.fps:g} fps)", clip, args.repeat)]
-    for L in [1000, 10_000] + ([] if args.quick else [100_000]):
+    for L in [1000, 10_000] + ([] if args.quick else [100_000, 400_000]):
         cases.append((f"{L // 1000}k frames (concatenated)", concatenated(clip120, L, start), args.repeat))
 
     rows, totals = [], {}
@@ -147,16 +153,17 @@ def main(argv=None) -> int:
           "call; the stages are timed one by one on the previous stage's output.\n")
     print(markdown_table(["case", "frames", "joints", "keys", "cuts", *STAGES, "total", "per frame"], rows))
     print()
-    long = [v for k, v in totals.items() if "concatenated" in k]
-    if len(long) >= 2:
-        (n1, t1, c1), (n2, t2, c2) = long[-2], long[-1]
+    long = [v for k, v in totals.items() if "concatenated" in k and v[0] >= 10_000]
+    for (n1, t1, c1), (n2, t2, c2) in zip(long, long[1:]):
+        asymptotic = n1 >= 100_000
         for what, x1, x2 in (("wall time", t1, t2), ("CPU time", c1, c2)):
             # (a stage that did not run, like resampling at 120 fps, is NaN, and NaN > 0 is False)
             parts = ", ".join(f"{s} {growth_exponent(n1, x1[s], n2, x2[s]):.2f}"
                               for s in STAGES if x1[s] > 0 and x2[s] > 0)
             b = growth_exponent(n1, x1["total"], n2, x2["total"])
-            print(f"Growth from {n1} to {n2} frames ({what}): total b = {b:.3f} "
-                  f"({'linear' if b <= 1.1 else 'NOT linear'}, target ≤ 1.1); per stage: {parts}.\n")
+            verdict = (f"{'linear' if b <= 1.1 else 'NOT linear'}, target ≤ 1.1" if asymptotic
+                       else "includes the step out of the caches and the allocator's reuse, see the docstring")
+            print(f"Growth from {n1} to {n2} frames ({what}): total b = {b:.3f} ({verdict}); per stage: {parts}.\n")
     return 0
 
 

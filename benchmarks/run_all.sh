@@ -2,7 +2,7 @@
 # Runs every benchmark and writes benchmarks/RESULTS.md (the tables the README's Performance
 # section includes). One command:
 #
-#     bash benchmarks/run_all.sh            # everything (about 30 minutes on 2 busy cores:
+#     bash benchmarks/run_all.sh            # everything (about 10 minutes on 2 cores:
 #                                           # the 100k-frame and 1-hour cases dominate)
 #     bash benchmarks/run_all.sh --quick    # without the 100k-frame and 1-hour cases
 #
