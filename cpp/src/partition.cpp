@@ -1308,6 +1308,33 @@ private:
         return tables[panels];
     }
 
+#if defined(__SSE2__) || defined(_M_X64)
+    // lengths() for the four joints a … a + 3 (SSE); also the tail of lengths_avx.
+    static void lengths4(const float* c, int W, int a, const float* t, const float* w, int nodes, float* out) {
+        const float *ax = c, *ay = c + W, *bx = c + 2 * W, *by = c + 3 * W, *qx = c + 4 * W, *qy = c + 5 * W;
+        const __m128 Ax = _mm_loadu_ps(ax + a), Ay = _mm_loadu_ps(ay + a), Bx = _mm_loadu_ps(bx + a),
+                     By = _mm_loadu_ps(by + a), Qx = _mm_loadu_ps(qx + a), Qy = _mm_loadu_ps(qy + a);
+        __m128 acc0 = _mm_setzero_ps(), acc1 = _mm_setzero_ps();
+        int k = 0;
+        for (; k + 1 < nodes; k += 2) {
+            const __m128 t0 = _mm_set1_ps(t[k]), t1 = _mm_set1_ps(t[k + 1]);
+            const __m128 x0 = _mm_add_ps(Ax, _mm_mul_ps(t0, _mm_add_ps(Bx, _mm_mul_ps(t0, Qx))));
+            const __m128 y0 = _mm_add_ps(Ay, _mm_mul_ps(t0, _mm_add_ps(By, _mm_mul_ps(t0, Qy))));
+            const __m128 x1 = _mm_add_ps(Ax, _mm_mul_ps(t1, _mm_add_ps(Bx, _mm_mul_ps(t1, Qx))));
+            const __m128 y1 = _mm_add_ps(Ay, _mm_mul_ps(t1, _mm_add_ps(By, _mm_mul_ps(t1, Qy))));
+            acc0 = _mm_add_ps(acc0, _mm_mul_ps(_mm_set1_ps(w[k]), _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(x0, x0), _mm_mul_ps(y0, y0)))));
+            acc1 = _mm_add_ps(acc1, _mm_mul_ps(_mm_set1_ps(w[k + 1]), _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(x1, x1), _mm_mul_ps(y1, y1)))));
+        }
+        for (; k < nodes; ++k) {
+            const __m128 t0 = _mm_set1_ps(t[k]);
+            const __m128 x0 = _mm_add_ps(Ax, _mm_mul_ps(t0, _mm_add_ps(Bx, _mm_mul_ps(t0, Qx))));
+            const __m128 y0 = _mm_add_ps(Ay, _mm_mul_ps(t0, _mm_add_ps(By, _mm_mul_ps(t0, Qy))));
+            acc0 = _mm_add_ps(acc0, _mm_mul_ps(_mm_set1_ps(w[k]), _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(x0, x0), _mm_mul_ps(y0, y0)))));
+        }
+        _mm_storeu_ps(out + a, _mm_add_ps(acc0, acc1));
+    }
+#endif
+
     // out[a] = Σ_k w_k · |a_a + b_a t_k + q_a t_k²| for the W joints of one segment (W a
     // multiple of 4; c holds a_x, a_y, b_x, b_y, q_x, q_y, W values each).
     static void lengths(const float* c, const float* t, const float* w, int nodes, float* out, int W) {
@@ -1318,31 +1345,10 @@ private:
             return;
         }
 #endif
-        const float *ax = c, *ay = c + W, *bx = c + 2 * W, *by = c + 3 * W, *qx = c + 4 * W, *qy = c + 5 * W;
 #if defined(__SSE2__) || defined(_M_X64)
-        for (int a = 0; a < W; a += 4) {
-            const __m128 Ax = _mm_loadu_ps(ax + a), Ay = _mm_loadu_ps(ay + a), Bx = _mm_loadu_ps(bx + a),
-                         By = _mm_loadu_ps(by + a), Qx = _mm_loadu_ps(qx + a), Qy = _mm_loadu_ps(qy + a);
-            __m128 acc0 = _mm_setzero_ps(), acc1 = _mm_setzero_ps();
-            int k = 0;
-            for (; k + 1 < nodes; k += 2) {
-                const __m128 t0 = _mm_set1_ps(t[k]), t1 = _mm_set1_ps(t[k + 1]);
-                const __m128 x0 = _mm_add_ps(Ax, _mm_mul_ps(t0, _mm_add_ps(Bx, _mm_mul_ps(t0, Qx))));
-                const __m128 y0 = _mm_add_ps(Ay, _mm_mul_ps(t0, _mm_add_ps(By, _mm_mul_ps(t0, Qy))));
-                const __m128 x1 = _mm_add_ps(Ax, _mm_mul_ps(t1, _mm_add_ps(Bx, _mm_mul_ps(t1, Qx))));
-                const __m128 y1 = _mm_add_ps(Ay, _mm_mul_ps(t1, _mm_add_ps(By, _mm_mul_ps(t1, Qy))));
-                acc0 = _mm_add_ps(acc0, _mm_mul_ps(_mm_set1_ps(w[k]), _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(x0, x0), _mm_mul_ps(y0, y0)))));
-                acc1 = _mm_add_ps(acc1, _mm_mul_ps(_mm_set1_ps(w[k + 1]), _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(x1, x1), _mm_mul_ps(y1, y1)))));
-            }
-            for (; k < nodes; ++k) {
-                const __m128 t0 = _mm_set1_ps(t[k]);
-                const __m128 x0 = _mm_add_ps(Ax, _mm_mul_ps(t0, _mm_add_ps(Bx, _mm_mul_ps(t0, Qx))));
-                const __m128 y0 = _mm_add_ps(Ay, _mm_mul_ps(t0, _mm_add_ps(By, _mm_mul_ps(t0, Qy))));
-                acc0 = _mm_add_ps(acc0, _mm_mul_ps(_mm_set1_ps(w[k]), _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(x0, x0), _mm_mul_ps(y0, y0)))));
-            }
-            _mm_storeu_ps(out + a, _mm_add_ps(acc0, acc1));
-        }
+        for (int a = 0; a < W; a += 4) lengths4(c, W, a, t, w, nodes, out);
 #else
+        const float *ax = c, *ay = c + W, *bx = c + 2 * W, *by = c + 3 * W, *qx = c + 4 * W, *qy = c + 5 * W;
         for (int a = 0; a < W; ++a) {
             float sum = 0.0f;
             for (int k = 0; k < nodes; ++k) {
@@ -1383,28 +1389,7 @@ private:
             }
             _mm256_storeu_ps(out + a, _mm256_add_ps(acc0, acc1));
         }
-        if (a < W) {  // four lanes left (W is a multiple of 4)
-            const __m128 Ax = _mm_loadu_ps(ax + a), Ay = _mm_loadu_ps(ay + a), Bx = _mm_loadu_ps(bx + a),
-                         By = _mm_loadu_ps(by + a), Qx = _mm_loadu_ps(qx + a), Qy = _mm_loadu_ps(qy + a);
-            __m128 acc0 = _mm_setzero_ps(), acc1 = _mm_setzero_ps();
-            int k = 0;
-            for (; k + 1 < nodes; k += 2) {
-                const __m128 t0 = _mm_set1_ps(t[k]), t1 = _mm_set1_ps(t[k + 1]);
-                const __m128 x0 = _mm_add_ps(Ax, _mm_mul_ps(t0, _mm_add_ps(Bx, _mm_mul_ps(t0, Qx))));
-                const __m128 y0 = _mm_add_ps(Ay, _mm_mul_ps(t0, _mm_add_ps(By, _mm_mul_ps(t0, Qy))));
-                const __m128 x1 = _mm_add_ps(Ax, _mm_mul_ps(t1, _mm_add_ps(Bx, _mm_mul_ps(t1, Qx))));
-                const __m128 y1 = _mm_add_ps(Ay, _mm_mul_ps(t1, _mm_add_ps(By, _mm_mul_ps(t1, Qy))));
-                acc0 = _mm_add_ps(acc0, _mm_mul_ps(_mm_set1_ps(w[k]), _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(x0, x0), _mm_mul_ps(y0, y0)))));
-                acc1 = _mm_add_ps(acc1, _mm_mul_ps(_mm_set1_ps(w[k + 1]), _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(x1, x1), _mm_mul_ps(y1, y1)))));
-            }
-            for (; k < nodes; ++k) {
-                const __m128 t0 = _mm_set1_ps(t[k]);
-                const __m128 x0 = _mm_add_ps(Ax, _mm_mul_ps(t0, _mm_add_ps(Bx, _mm_mul_ps(t0, Qx))));
-                const __m128 y0 = _mm_add_ps(Ay, _mm_mul_ps(t0, _mm_add_ps(By, _mm_mul_ps(t0, Qy))));
-                acc0 = _mm_add_ps(acc0, _mm_mul_ps(_mm_set1_ps(w[k]), _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(x0, x0), _mm_mul_ps(y0, y0)))));
-            }
-            _mm_storeu_ps(out + a, _mm_add_ps(acc0, acc1));
-        }
+        if (a < W) lengths4(c, W, a, t, w, nodes, out);  // four lanes left (W is a multiple of 4)
     }
 #endif
 

@@ -48,6 +48,18 @@ double sum(const std::vector<double>& v) { return std::accumulate(v.begin(), v.e
 
 }  // namespace
 
+// Joint j's segment lengths through frames L by curves.hpp (checked against scipy / splines
+// elsewhere): the reference the core's D is compared with.
+std::vector<double> curve_lengths(const Positions2D& p, const std::vector<int>& L, int j, CurveType type) {
+    std::vector<double> knots;
+    std::vector<Vec2> pts;
+    for (int f : L) {
+        knots.push_back(f);
+        pts.push_back(p.at(f, j));
+    }
+    return Curve2D(type, knots, pts).segment_lengths();
+}
+
 TEST_CASE("D matches Curve2D's segment lengths (Algorithm 1)") {
     std::mt19937 rng(7);
     std::normal_distribution<double> noise(0.0, 0.01);
@@ -63,13 +75,7 @@ TEST_CASE("D matches Curve2D's segment lengths (Algorithm 1)") {
         std::vector<double> ref(L.size() - 1, 0.0);
         double wsum = 0.0;
         for (int j : {0, 1, 3}) {
-            std::vector<double> knots;
-            std::vector<Vec2> pts;
-            for (int f : L) {
-                knots.push_back(f);
-                pts.push_back(p.at(f, j));
-            }
-            const std::vector<double> len = Curve2D(type, knots, pts).segment_lengths();
+            const std::vector<double> len = curve_lengths(p, L, j, type);
             for (std::size_t s = 0; s < len.size(); ++s) ref[s] += W[j] * len[s] / sum(len);
             wsum += W[j];
         }
@@ -420,13 +426,7 @@ TEST_CASE("segment lengths stay accurate where a joint turns back (error-bounded
             CAPTURE(to_string(type));
             std::vector<double> ref(L.size() - 1, 0.0);
             for (int j = 0; j < 3; ++j) {
-                std::vector<double> knots;
-                std::vector<Vec2> pts;
-                for (int f : L) {
-                    knots.push_back(f);
-                    pts.push_back(p.at(f, j));
-                }
-                const std::vector<double> len = Curve2D(type, knots, pts).segment_lengths();
+                const std::vector<double> len = curve_lengths(p, L, j, type);
                 for (std::size_t s = 0; s < len.size(); ++s) ref[s] += len[s] / sum(len) / 3.0;
             }
             const std::vector<double> D = segment_distances(p, L, type);
