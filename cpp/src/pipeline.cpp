@@ -156,7 +156,9 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
     std::vector<int> cut_keys = keys;
     cut_keys.front() = 0;
     if (settings.camera) an.cut_plan = single_camera_plan(*settings.camera, F, cut_keys, fps);
-    else an.cut_plan = plan_cuts(an.world, an.roles, speed, cut_keys, fps, H, settings.cuts, settings.view, face);
+    else
+        an.cut_plan = plan_cuts(an.world, an.roles, analyse_views(an.world, an.roles, face, threads), speed, cut_keys,
+                                fps, H, settings.cuts, settings.view);
     lap("cameras and cuts");
     std::vector<int> cut_of_interval(static_cast<std::size_t>(K), 0);
     an.projected = Positions2D(F, m.num_joints());
@@ -351,7 +353,7 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
         pe_over.push_back(p);
     }
     an.pose_edit = edit_drawings(m, an.roles, refs, {an.contacts[0].spans, an.contacts[1].spans}, settings.pose_edit,
-                                 pe_over, settings.timing.fps_out, &an.world);
+                                 pe_over, settings.timing.fps_out, &an.world, threads);
     if (an.pose_edit.unreachable > 0)
         sch.notices.push_back(std::to_string(an.pose_edit.unreachable) +
                               " hand or foot targets were out of reach; those limbs were straightened toward them");

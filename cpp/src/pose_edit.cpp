@@ -3,8 +3,10 @@
 #include "monaca/pose_edit.hpp"
 
 #include "monaca/error.hpp"
+#include "parallel.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -330,8 +332,9 @@ PoseEditResult edit_drawings(const Motion& motion, const RoleMap& roles,
                              const std::array<std::vector<FrameRange>, 2>& foot_contacts,
                              const PoseEditSettings& settings,
                              const std::vector<PoseEditOverride>& per_interval, double fps,
-                             const Positions* world) {
+                             const Positions* world, int threads) {
     settings.validate();
+    require_range("threads", threads, 0, 256);
     require_range("pose_edit.fps", fps, 1e-3, 1e4);
     const Skeleton& sk = motion.skeleton();
     const int F = motion.num_frames(), J = motion.num_joints();
@@ -487,93 +490,99 @@ PoseEditResult edit_drawings(const Motion& motion, const RoleMap& roles,
     for (int i = 0; i < N; ++i) frames[static_cast<std::size_t>(i)] = drawings[static_cast<std::size_t>(i)].source_frame;
     result.motion = motion.select_frames(frames, fps);
     const std::vector<int> parent = sk.parents();
-    std::vector<Vec3> local_t(static_cast<std::size_t>(J));
-    std::vector<Quat> local_q(static_cast<std::size_t>(J));
-    std::vector<Vec3> wp, Pw;
-    std::vector<Quat> wq, Wo;
     auto world_of_parent = [&](const std::vector<Quat>& rot, int j) {
         const int p = parent[static_cast<std::size_t>(j)];
         return p < 0 ? kIdentity : rot[static_cast<std::size_t>(p)];
     };
 
-    for (int i = 0; i < N; ++i) {
-        const int f = frames[static_cast<std::size_t>(i)];
-        DrawingEdit& de = result.drawings[static_cast<std::size_t>(i)];
-        const PoseEditSettings& s = drawing_settings[static_cast<std::size_t>(i)];
-        const Vec3* Po = P.frame(f);
-        for (int j = 0; j < J; ++j) {
-            local_t[static_cast<std::size_t>(j)] = motion.local_translation(f, j);
-            local_q[static_cast<std::size_t>(j)] = motion.rotations().at(f, j);
-        }
-        pose_fk(parent, local_t, local_q, Pw, Wo);  // the source pose's world rotations
-        // 1. Root yaw about the vertical through the hips (spec: yaw only, lean and bend kept).
-        de.yaw_correction = wrap_degrees(de.twist - de.twist_original);
-        const bool turned = de.yaw_correction != 0.0;
-        if (turned) {
-            const Quat yaw = glm::angleAxis(glm::radians(de.yaw_correction), kUp);
-            const Quat ph = parent[static_cast<std::size_t>(hips)] < 0 ? kIdentity : Wo[parent[static_cast<std::size_t>(hips)]];
-            local_q[static_cast<std::size_t>(hips)] = glm::normalize(glm::inverse(ph) * (yaw * Wo[hips]));
-        }
-        pose_fk(parent, local_t, local_q, wp, wq);
-
-        // 2–3. Two-bone IK per limb; the limbs are disjoint subtrees, so one pass of FK
-        // after the turn serves all four (no limb's solve moves another's parent).
-        bool any_ik = false;
-        for (int l = 0; l < kNumLimbs; ++l) {
-            LimbEdit& le = de.limbs[static_cast<std::size_t>(l)];
-            const bool leg = l >= 2;
-            const int u = roles[kLimbs[l].upper], m = roles[kLimbs[l].mid], e = roles[kLimbs[l].end];
-            le.target = Po[e];
-            if (leg && s.foot_pinning) {
-                const auto& spans = foot_contacts[static_cast<std::size_t>(l - 2)];
-                for (std::size_t k = 0; k < spans.size(); ++k)
-                    if (spans[k].contains(f)) {
-                        le.target = contact_mean[static_cast<std::size_t>(l - 2)][k];
-                        le.contact = true;
-                        break;
-                    }
+    // Each drawing is edited on its own (its twist was planned above), so ranges of drawings
+    // run on separate threads; every result lands in its drawing's place.
+    std::atomic<int> unreachable{0};
+    detail::parallel_chunks(N, threads, 1024, [&](int first_drawing, int last_drawing) {
+        std::vector<Vec3> local_t(static_cast<std::size_t>(J));
+        std::vector<Quat> local_q(static_cast<std::size_t>(J));
+        std::vector<Vec3> wp, Pw;
+        std::vector<Quat> wq, Wo;
+        for (int i = first_drawing; i < last_drawing; ++i) {
+            const int f = frames[static_cast<std::size_t>(i)];
+            DrawingEdit& de = result.drawings[static_cast<std::size_t>(i)];
+            const PoseEditSettings& s = drawing_settings[static_cast<std::size_t>(i)];
+            const Vec3* Po = P.frame(f);
+            for (int j = 0; j < J; ++j) {
+                local_t[static_cast<std::size_t>(j)] = motion.local_translation(f, j);
+                local_q[static_cast<std::size_t>(j)] = motion.rotations().at(f, j);
             }
-            const bool enabled = leg ? s.foot_pinning : s.hand_pinning;
-            if (!enabled || (!turned && !le.contact)) continue;
+            pose_fk(parent, local_t, local_q, Pw, Wo);  // the source pose's world rotations
+            // 1. Root yaw about the vertical through the hips (spec: yaw only, lean and bend kept).
+            de.yaw_correction = wrap_degrees(de.twist - de.twist_original);
+            const bool turned = de.yaw_correction != 0.0;
+            if (turned) {
+                const Quat yaw = glm::angleAxis(glm::radians(de.yaw_correction), kUp);
+                const Quat ph = parent[static_cast<std::size_t>(hips)] < 0 ? kIdentity : Wo[parent[static_cast<std::size_t>(hips)]];
+                local_q[static_cast<std::size_t>(hips)] = glm::normalize(glm::inverse(ph) * (yaw * Wo[hips]));
+            }
+            pose_fk(parent, local_t, local_q, wp, wq);
 
-            // Reference: the original limb carried along with its upper joint.
-            const Vec3 root = wp[static_cast<std::size_t>(u)];
-            TwoBoneIkInput in;
-            in.root = root;
-            in.mid = root + (Po[m] - Po[u]);
-            in.end = root + (Po[e] - Po[u]);
-            in.target = le.target;
-            const double limb_length = glm::length(Po[m] - Po[u]) + glm::length(Po[e] - Po[m]);
-            const Vec3 reach = Po[e] - Po[u];
-            Vec3 bend = Po[m] - Po[u];
-            if (glm::length(reach) > 0.0) bend -= glm::normalize(reach) * glm::dot(bend, glm::normalize(reach));
-            in.pole = glm::length(bend) > 1e-9 * limb_length ? Po[m] + glm::normalize(bend) * limb_length : Po[m];
-            const TwoBoneIkResult ik = two_bone_ik(in);
+            // 2–3. Two-bone IK per limb; the limbs are disjoint subtrees, so one pass of FK
+            // after the turn serves all four (no limb's solve moves another's parent).
+            bool any_ik = false;
+            for (int l = 0; l < kNumLimbs; ++l) {
+                LimbEdit& le = de.limbs[static_cast<std::size_t>(l)];
+                const bool leg = l >= 2;
+                const int u = roles[kLimbs[l].upper], m = roles[kLimbs[l].mid], e = roles[kLimbs[l].end];
+                le.target = Po[e];
+                if (leg && s.foot_pinning) {
+                    const auto& spans = foot_contacts[static_cast<std::size_t>(l - 2)];
+                    for (std::size_t k = 0; k < spans.size(); ++k)
+                        if (spans[k].contains(f)) {
+                            le.target = contact_mean[static_cast<std::size_t>(l - 2)][k];
+                            le.contact = true;
+                            break;
+                        }
+                }
+                const bool enabled = leg ? s.foot_pinning : s.hand_pinning;
+                if (!enabled || (!turned && !le.contact)) continue;
 
-            TwoBoneChainRotations rot;
-            rot.upper_parent = world_of_parent(wq, u);
-            rot.upper = Wo[u];
-            rot.mid_parent = parent[static_cast<std::size_t>(m)] < 0 ? kIdentity : Wo[parent[static_cast<std::size_t>(m)]];
-            rot.mid = Wo[m];
-            rot.end_parent = parent[static_cast<std::size_t>(e)] < 0 ? kIdentity : Wo[parent[static_cast<std::size_t>(e)]];
-            rot.end = Wo[e];
-            const TwoBoneLocals loc = two_bone_locals(ik, rot);
-            local_q[static_cast<std::size_t>(u)] = loc.upper;
-            local_q[static_cast<std::size_t>(m)] = loc.mid;
-            local_q[static_cast<std::size_t>(e)] = loc.end;
-            le.pinned = true;
-            le.reached = ik.reached;
-            le.pole_fallback = ik.pole_fallback;
-            if (!ik.reached) ++result.unreachable;
-            any_ik = true;
+                // Reference: the original limb carried along with its upper joint.
+                const Vec3 root = wp[static_cast<std::size_t>(u)];
+                TwoBoneIkInput in;
+                in.root = root;
+                in.mid = root + (Po[m] - Po[u]);
+                in.end = root + (Po[e] - Po[u]);
+                in.target = le.target;
+                const double limb_length = glm::length(Po[m] - Po[u]) + glm::length(Po[e] - Po[m]);
+                const Vec3 reach = Po[e] - Po[u];
+                Vec3 bend = Po[m] - Po[u];
+                if (glm::length(reach) > 0.0) bend -= glm::normalize(reach) * glm::dot(bend, glm::normalize(reach));
+                in.pole = glm::length(bend) > 1e-9 * limb_length ? Po[m] + glm::normalize(bend) * limb_length : Po[m];
+                const TwoBoneIkResult ik = two_bone_ik(in);
+
+                TwoBoneChainRotations rot;
+                rot.upper_parent = world_of_parent(wq, u);
+                rot.upper = Wo[u];
+                rot.mid_parent = parent[static_cast<std::size_t>(m)] < 0 ? kIdentity : Wo[parent[static_cast<std::size_t>(m)]];
+                rot.mid = Wo[m];
+                rot.end_parent = parent[static_cast<std::size_t>(e)] < 0 ? kIdentity : Wo[parent[static_cast<std::size_t>(e)]];
+                rot.end = Wo[e];
+                const TwoBoneLocals loc = two_bone_locals(ik, rot);
+                local_q[static_cast<std::size_t>(u)] = loc.upper;
+                local_q[static_cast<std::size_t>(m)] = loc.mid;
+                local_q[static_cast<std::size_t>(e)] = loc.end;
+                le.pinned = true;
+                le.reached = ik.reached;
+                le.pole_fallback = ik.pole_fallback;
+                if (!ik.reached) ++unreachable;
+                any_ik = true;
+            }
+            if (any_ik) pose_fk(parent, local_t, local_q, wp, wq);
+            for (int l = 0; l < kNumLimbs; ++l) {
+                LimbEdit& le = de.limbs[static_cast<std::size_t>(l)];
+                le.error = glm::length(wp[static_cast<std::size_t>(roles[kLimbs[l].end])] - le.target);
+            }
+            std::copy(local_q.begin(), local_q.end(), result.motion.rotations().frame(i));
         }
-        if (any_ik) pose_fk(parent, local_t, local_q, wp, wq);
-        for (int l = 0; l < kNumLimbs; ++l) {
-            LimbEdit& le = de.limbs[static_cast<std::size_t>(l)];
-            le.error = glm::length(wp[static_cast<std::size_t>(roles[kLimbs[l].end])] - le.target);
-        }
-        std::copy(local_q.begin(), local_q.end(), result.motion.rotations().frame(i));
-    }
+    });
+    result.unreachable = unreachable.load();
     return result;
 }
 

@@ -3,6 +3,7 @@
 #include "monaca/view.hpp"
 
 #include "monaca/error.hpp"
+#include "parallel.hpp"
 #include "monaca/huge_pages.hpp"
 
 #include <algorithm>
@@ -192,6 +193,12 @@ std::vector<Vec3> face_directions_from_bone(const Rotations& world_rotations, in
 
 std::vector<PoseTriangle> pose_triangles(const Positions& world, const RoleMap& roles,
                                          const std::vector<Vec3>& face) {
+    return pose_triangles(world, roles, face, 1);
+}
+
+std::vector<PoseTriangle> pose_triangles(const Positions& world, const RoleMap& roles,
+                                         const std::vector<Vec3>& face, int threads) {
+    require_range("threads", threads, 0, 256);
     check_roles(roles, world.num_joints,
                 {Role::Head, Role::LeftElbow, Role::RightElbow, Role::LeftWrist,
                  Role::RightWrist, Role::LeftKnee, Role::RightKnee, Role::LeftAnkle,
@@ -215,73 +222,83 @@ std::vector<PoseTriangle> pose_triangles(const Positions& world, const RoleMap& 
     }
 
     std::vector<PoseTriangle> out(static_cast<std::size_t>(F));
-    std::array<Vec3, kNumPoseTriangleJoints> p;
-    for (int f = 0; f < F; ++f) {
-        Vec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
-        for (int i = 0; i < kNumPoseTriangleJoints; ++i) {
-            p[static_cast<std::size_t>(i)] = world.at(f, joints[static_cast<std::size_t>(i)]);
-            if (!finite(p[static_cast<std::size_t>(i)])) {
+    // Every frame on its own (120 triangles each: the cost of the view analysis), so ranges
+    // of frames run on separate threads; an error names the first bad frame as in one pass
+    // (a range is only started after every earlier one).
+    detail::parallel_chunks(F, threads, 8192, [&](int first, int last) {
+        std::array<Vec3, kNumPoseTriangleJoints> p;
+        for (int f = first; f < last; ++f) {
+            Vec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+            for (int i = 0; i < kNumPoseTriangleJoints; ++i) {
+                p[static_cast<std::size_t>(i)] = world.at(f, joints[static_cast<std::size_t>(i)]);
+                if (!finite(p[static_cast<std::size_t>(i)])) {
+                    std::ostringstream os;
+                    os << "positions: frame " << f << ", joint " << joints[static_cast<std::size_t>(i)]
+                       << ": the position is not finite";
+                    throw InputError(os.str());
+                }
+                lo = glm::min(lo, p[static_cast<std::size_t>(i)]);
+                hi = glm::max(hi, p[static_cast<std::size_t>(i)]);
+            }
+            const Vec3& fk = face[static_cast<std::size_t>(f)];
+            if (!finite(fk)) {
                 std::ostringstream os;
-                os << "positions: frame " << f << ", joint " << joints[static_cast<std::size_t>(i)]
-                   << ": the position is not finite";
+                os << "face_directions: frame " << f << ": the direction is not finite";
                 throw InputError(os.str());
             }
-            lo = glm::min(lo, p[static_cast<std::size_t>(i)]);
-            hi = glm::max(hi, p[static_cast<std::size_t>(i)]);
-        }
-        const Vec3& fk = face[static_cast<std::size_t>(f)];
-        if (!finite(fk)) {
-            std::ostringstream os;
-            os << "face_directions: frame " << f << ": the direction is not finite";
-            throw InputError(os.str());
-        }
-        // Compare |cross|² (twice the area, squared): no square root in the inner loop.
-        double best2 = -1.0;
-        Vec3 best_cross(0.0);
-        int best_t = 0;
-        for (int t = 0; t < 120; ++t) {
-            const auto& tr = triples[static_cast<std::size_t>(t)];
-            const Vec3& a = p[static_cast<std::size_t>(tr[0])];
-            const Vec3 c = glm::cross(p[static_cast<std::size_t>(tr[1])] - a,
-                                      p[static_cast<std::size_t>(tr[2])] - a);
-            const double l2 = glm::dot(c, c);
-            if (l2 > best2) {
-                best2 = l2;
-                best_cross = c;
-                best_t = t;
+            // Compare |cross|² (twice the area, squared): no square root in the inner loop.
+            double best2 = -1.0;
+            Vec3 best_cross(0.0);
+            int best_t = 0;
+            for (int t = 0; t < 120; ++t) {
+                const auto& tr = triples[static_cast<std::size_t>(t)];
+                const Vec3& a = p[static_cast<std::size_t>(tr[0])];
+                const Vec3 c = glm::cross(p[static_cast<std::size_t>(tr[1])] - a,
+                                          p[static_cast<std::size_t>(tr[2])] - a);
+                const double l2 = glm::dot(c, c);
+                if (l2 > best2) {
+                    best2 = l2;
+                    best_cross = c;
+                    best_t = t;
+                }
             }
+            PoseTriangle& tri = out[static_cast<std::size_t>(f)];
+            const auto& tr = triples[static_cast<std::size_t>(best_t)];
+            tri.joints = {joints[static_cast<std::size_t>(tr[0])], joints[static_cast<std::size_t>(tr[1])],
+                          joints[static_cast<std::size_t>(tr[2])]};
+            const Vec3 extent = hi - lo;
+            const double extent2 = glm::dot(extent, extent);
+            const double len = std::sqrt(best2);
+            // A triangle far smaller than the pose (relative 1e-12 of its squared extent) has a
+            // numerically meaningless normal: treat the frame as degenerate.
+            if (!(len > 1e-12 * extent2)) {
+                tri.area = 0.0;
+                Vec3 h;
+                tri.normal = horizontal_unit(fk, &h) ? h : Vec3(0.0, 0.0, 1.0);
+                continue;
+            }
+            tri.area = 0.5 * len;
+            tri.normal = best_cross / len;
+            // §4.2: of the triangle's two normals, the one closer to where the face points.
+            if (glm::dot(tri.normal, fk) < 0.0) tri.normal = -tri.normal;
         }
-        PoseTriangle& tri = out[static_cast<std::size_t>(f)];
-        const auto& tr = triples[static_cast<std::size_t>(best_t)];
-        tri.joints = {joints[static_cast<std::size_t>(tr[0])], joints[static_cast<std::size_t>(tr[1])],
-                      joints[static_cast<std::size_t>(tr[2])]};
-        const Vec3 extent = hi - lo;
-        const double extent2 = glm::dot(extent, extent);
-        const double len = std::sqrt(best2);
-        // A triangle far smaller than the pose (relative 1e-12 of its squared extent) has a
-        // numerically meaningless normal: treat the frame as degenerate.
-        if (!(len > 1e-12 * extent2)) {
-            tri.area = 0.0;
-            Vec3 h;
-            tri.normal = horizontal_unit(fk, &h) ? h : Vec3(0.0, 0.0, 1.0);
-            continue;
-        }
-        tri.area = 0.5 * len;
-        tri.normal = best_cross / len;
-        // §4.2: of the triangle's two normals, the one closer to where the face points.
-        if (glm::dot(tri.normal, fk) < 0.0) tri.normal = -tri.normal;
-    }
+    });
     return out;
 }
 
 ViewAnalysis analyse_views(const Positions& world, const RoleMap& roles,
                            const std::vector<Vec3>& face_directions_given) {
+    return analyse_views(world, roles, face_directions_given, 1);
+}
+
+ViewAnalysis analyse_views(const Positions& world, const RoleMap& roles,
+                           const std::vector<Vec3>& face_directions_given, int threads) {
     if (world.num_frames <= 0 || world.num_joints <= 0)
         throw InputError("positions: the clip has no frames or no joints");
     ViewAnalysis a;
     if (face_directions_given.empty()) {
         a.face = face_directions(world, roles);
-        a.triangles = pose_triangles(world, roles, a.face);
+        a.triangles = pose_triangles(world, roles, a.face, threads);
     } else {
         if (static_cast<int>(face_directions_given.size()) != world.num_frames) {
             std::ostringstream os;
@@ -291,7 +308,7 @@ ViewAnalysis analyse_views(const Positions& world, const RoleMap& roles,
         }
         // A host face bone is used as is for the orientation (it may look up or down); the
         // candidate fallback needs its horizontal part.
-        a.triangles = pose_triangles(world, roles, face_directions_given);
+        a.triangles = pose_triangles(world, roles, face_directions_given, threads);
         a.face = horizontal_directions(face_directions_given, "face_directions");
     }
     a.candidates.resize(a.triangles.size());

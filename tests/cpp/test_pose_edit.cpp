@@ -967,3 +967,26 @@ TEST_CASE("edit_drawings: bad input names what is wrong") {
     wrong[Role::LeftElbow] = RFore;  // not below the left upper arm
     CHECK_THROWS_AS(edit_drawings(m, wrong, d, {}), RoleError);
 }
+
+TEST_CASE("edit_drawings on several threads equals the one-thread result") {
+    // 2,500 drawings (several ranges of 1024): a body turning back and forth, feet pinned.
+    auto yaw = [](int f) { return 50.0 * std::sin(f * glm::pi<double>() / 300.0); };
+    const Motion m = body_motion(5001, yaw, 5);
+    const RoleMap roles = body_roles();
+    std::vector<int> keys;
+    for (int k = 0; k <= 5000; k += 250) keys.push_back(k);
+    const std::vector<DrawingRef> d = schedule(keys, 2);
+    const std::array<std::vector<FrameRange>, 2> contacts{std::vector<FrameRange>{{100, 900}, {2000, 2600}},
+                                                          std::vector<FrameRange>{{1200, 1900}}};
+    const Positions world = world_positions(m);
+    const PoseEditResult one = edit_drawings(m, roles, d, contacts, {}, {}, 24.0, &world, 1);
+    REQUIRE(d.size() > 2048);
+    for (int threads : {2, 3, 0}) {
+        CAPTURE(threads);
+        const PoseEditResult r = edit_drawings(m, roles, d, contacts, {}, {}, 24.0, &world, threads);
+        CHECK(r.motion.rotations().data == one.motion.rotations().data);
+        CHECK(r.unreachable == one.unreachable);
+        for (std::size_t i = 0; i < d.size(); ++i) CHECK(r.drawings[i].twist == one.drawings[i].twist);
+    }
+    CHECK_THROWS_AS(edit_drawings(m, roles, d, contacts, {}, {}, 24.0, &world, 257), SettingsError);
+}

@@ -590,3 +590,25 @@ TEST_CASE("view settings: ranges are checked and name the parameter") {
     c.fov_deg = 171.0;
     CHECK_THROWS_AS(c.validate(), SettingsError);
 }
+
+TEST_CASE("pose triangles and the view analysis on several threads equal the one-thread result") {
+    // A long clip (several ranges of 8192 frames) of random poses.
+    Positions world = random_clip(20000, 11);
+    const RoleMap roles = one_joint_per_role();
+    const ViewAnalysis serial = analyse_views(world, roles);
+    for (int threads : {2, 3, 0}) {
+        CAPTURE(threads);
+        const ViewAnalysis a = analyse_views(world, roles, {}, threads);
+        REQUIRE(a.triangles.size() == serial.triangles.size());
+        for (std::size_t k = 0; k < a.triangles.size(); ++k) {
+            CHECK(a.triangles[k].area == serial.triangles[k].area);
+            CHECK(a.triangles[k].normal == serial.triangles[k].normal);
+        }
+        CHECK(a.candidates == serial.candidates);
+    }
+    // An error names the first bad frame, as in one pass.
+    world.at(15000, static_cast<int>(Role::Head)) = Vec3(std::nan(""), 0.0, 0.0);
+    world.at(17000, static_cast<int>(Role::Head)) = Vec3(std::nan(""), 0.0, 0.0);
+    CHECK_THROWS_WITH_AS(pose_triangles(world, roles, serial.face, 2), doctest::Contains("frame 15000"), InputError);
+    CHECK_THROWS_AS(pose_triangles(world, roles, serial.face, -1), SettingsError);
+}

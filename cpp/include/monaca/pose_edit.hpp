@@ -273,7 +273,8 @@ struct PoseEditResult {
 /// edit is fine). `per_interval` overrides settings per DrawingRef::interval. The result
 /// motion has the given fps. `world`: the motion's world positions (world_positions) when
 /// the caller has them already, so they are not computed again (InputError when its size is
-/// not the motion's).
+/// not the motion's). `threads`: drawings edited on that many threads (0 = one per CPU; the
+/// result does not depend on it), SettingsError outside [0, 256].
 ///
 /// Throws SettingsError for bad settings or overrides (naming "pose_edit.*"), InputError for
 /// drawings that are not as described (naming the drawing), a source frame or contact span
@@ -284,6 +285,6 @@ PoseEditResult edit_drawings(const Motion& motion, const RoleMap& roles,
                              const std::array<std::vector<FrameRange>, 2>& foot_contacts,
                              const PoseEditSettings& settings = {},
                              const std::vector<PoseEditOverride>& per_interval = {},
-                             double fps = 1.0, const Positions* world = nullptr);
+                             double fps = 1.0, const Positions* world = nullptr, int threads = 1);
 
 }  // namespace monaca

@@ -69,6 +69,10 @@ std::vector<Vec3> face_directions_from_bone(const Rotations& world_rotations, in
 /// positions.
 std::vector<PoseTriangle> pose_triangles(const Positions& world, const RoleMap& roles,
                                          const std::vector<Vec3>& face);
+/// The same on `threads` threads (0 = one per CPU), frames split in ranges: equal to the
+/// one-thread result to the bit, errors naming the same frame. SettingsError outside [0, 256].
+std::vector<PoseTriangle> pose_triangles(const Positions& world, const RoleMap& roles,
+                                         const std::vector<Vec3>& face, int threads);
 
 /// Everything Eq. (1) needs per frame, computed once per clip (linear in frames).
 struct ViewAnalysis {
@@ -88,6 +92,10 @@ struct ViewAnalysis {
 /// projected to the horizontal plane for the candidate fallback.
 ViewAnalysis analyse_views(const Positions& world, const RoleMap& roles,
                            const std::vector<Vec3>& face_directions = {});
+/// The same on `threads` threads (0 = one per CPU) for the per-frame triangles: equal to the
+/// one-thread result to the bit. SettingsError ("threads") outside [0, 256].
+ViewAnalysis analyse_views(const Positions& world, const RoleMap& roles,
+                           const std::vector<Vec3>& face_directions, int threads);
 
 /// Score of a viewing direction v over frames [first, last] (the sum in Eq. (1)):
 /// Σ_k a_k · |n_k · v| · S_3D(k). |n_k · v| · a_k is the area of triangle k projected on the
