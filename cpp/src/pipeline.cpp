@@ -9,11 +9,8 @@
 #include "parallel.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
-#include <thread>
 #include <set>
 #include <sstream>
 
