@@ -864,7 +864,7 @@ private:
 
     void compute(const std::vector<int>& L, std::vector<double>& D, Kind kind) {
         if (kind != kExact) {
-            compute_estimate(L, D, 16);
+            compute_estimate(L, D);
             return;
         }
         const int m = static_cast<int>(L.size()) - 1;
@@ -890,7 +890,10 @@ private:
 
     // estimate(): the same curves as build(), all active joints at once (joint index fastest),
     // and each segment's length from ceil(h/16) (at most 8) equal 8-point Gauss–Legendre panels.
-    void compute_estimate(const std::vector<int>& L, std::vector<double>& D, int frames_per_panel) {
+    // One 8-point panel per 16 frames of a segment (at most kMaxPanels): the estimate's
+    // accuracy (Measure::estimate), and part of what the segment memo's key implies.
+    static constexpr int kFramesPerPanel = 16;
+    void compute_estimate(const std::vector<int>& L, std::vector<double>& D) {
         const int m = static_cast<int>(L.size()) - 1, A = active(), W = lanes_;
         const std::size_t knots = static_cast<std::size_t>(m) + 1, Wz = static_cast<std::size_t>(W);
         // Catmull-Rom is local: a segment's cubic depends on knots s − 1 … s + 2 only, so
@@ -898,13 +901,11 @@ private:
         // time) only the segments near a changed knot are rebuilt and measured. The others
         // keep their lengths, which are what a full pass would compute from the same knots
         // with the same operations: the estimate does not depend on the order of the calls.
-        const bool local = type_ == CurveType::CatmullRom && est_frames_.size() == L.size() && m >= 2 &&
-                           est_fpp_ == frames_per_panel;
+        const bool local = type_ == CurveType::CatmullRom && est_frames_.size() == L.size() && m >= 2;
         knot_dirty_.assign(knots, 1);
         if (local)
             for (std::size_t i = 0; i < knots; ++i) knot_dirty_[i] = L[i] != est_frames_[i];
         est_frames_ = L;
-        est_fpp_ = frames_per_panel;
         px_.resize(knots * Wz);
         py_.resize(knots * Wz);
         for (int i = 0; i <= m; ++i) {
@@ -1044,7 +1045,7 @@ private:
         for (int s = 0; s < m; ++s) {
             if (type_ == CurveType::CatmullRom && !seg_dirty_[s]) continue;  // as computed before, or memoized
             const NodeTable& nt =
-                node_table(std::clamp((L[s + 1] - L[s] + frames_per_panel - 1) / frames_per_panel, 1, kMaxPanels));
+                node_table(std::clamp((L[s + 1] - L[s] + kFramesPerPanel - 1) / kFramesPerPanel, 1, kMaxPanels));
             lengths(&coef_[s * 6 * Wz], nt.t.data(), nt.w.data(), static_cast<int>(nt.t.size()), &seglen_[s * Wz], W);
             if (type_ == CurveType::CatmullRom && seg_slot_[s] >= 0)
                 std::copy_n(&seglen_[s * Wz], W, &seg_lengths_[static_cast<std::size_t>(seg_slot_[s]) * Wz]);
@@ -1491,7 +1492,6 @@ private:
     std::vector<float> xf_, yf_, fscale_, fMx_, fMy_;
     // estimate()'s Catmull-Rom cache: the placement last estimated and what changed since.
     std::vector<int> est_frames_;
-    int est_fpp_ = 0;
     std::vector<double> edu_;
     // The segment memo (estimate_catmull_rom): knots (s − 1, s, s + 1, s + 2) → lengths.
     static constexpr std::size_t kSegSlots = 2048;
