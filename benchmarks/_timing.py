@@ -210,21 +210,20 @@ def run_isolated(code: str, args: Sequence[str] = (), timeout: Optional[float] =
 #: Prelude for isolated children: peak resident memory of this process so far, in bytes.
 PEAK_RSS_PRELUDE = r'''
 import json, resource, sys, time
+def _status_bytes(field):
+    """A memory line of /proc/self/status (kB) in bytes, or None where there is none."""
+    try:
+        for line in open("/proc/self/status"):
+            if line.startswith(field + ":"):
+                return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return None
 def peak_rss():
     """Peak resident set size of this process (VmHWM; ru_maxrss as a fallback), bytes."""
-    try:
-        for line in open("/proc/self/status"):
-            if line.startswith("VmHWM:"):
-                return int(line.split()[1]) * 1024
-    except OSError:
-        pass
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    v = _status_bytes("VmHWM")
+    return v if v is not None else resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
 def current_rss():
-    try:
-        for line in open("/proc/self/status"):
-            if line.startswith("VmRSS:"):
-                return int(line.split()[1]) * 1024
-    except OSError:
-        pass
-    return 0
+    v = _status_bytes("VmRSS")
+    return v if v is not None else 0
 '''

@@ -17,30 +17,11 @@ from __future__ import annotations
 import os
 import sys
 import tempfile
+from pathlib import Path
 
 import monaca
 
-SMALL = """HIERARCHY
-ROOT Hips
-{
-  OFFSET 0 0 0
-  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
-  JOINT Spine
-  {
-    OFFSET 0 10 0
-    CHANNELS 3 Zrotation Xrotation Yrotation
-    End Site
-    {
-      OFFSET 0 5 0
-    }
-  }
-}
-MOTION
-Frames: 2
-Frame Time: 0.0083333
-0 20 0 0 0 0 1 2 3
-1 20 0 0 0 0 4 5 6
-"""
+SMALL = (Path(__file__).resolve().parents[1] / "tests" / "data" / "two_joints.bvh").read_text()  # shared with the BVH error tests
 
 VARIANTS = {
     "small": SMALL,

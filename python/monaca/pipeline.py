@@ -150,11 +150,19 @@ class ConversionResult:
         ``analysis["projected"]`` the end key is the next interval's start, seen through the
         next cut's camera when a cut falls there; ``analysis["interval_ends"]`` holds it.)"""
         iv = self.schedule.intervals[interval]
-        out = np.array(self.analysis["projected"][iv.start : iv.end + 1], dtype=np.float64)
-        ends = self.analysis.get("interval_ends")
-        if ends is not None and len(ends) == len(self.schedule.intervals):
-            out[-1] = ends[interval]
-        return out
+        return interval_projection(self.analysis, interval, iv.start, iv.end)
+
+
+def interval_projection(analysis: Mapping[str, Any], interval: int, start: int, end: int) -> np.ndarray:
+    """Key interval ``interval`` (source frames ``start..end``) of a conversion's ``analysis``
+    as the in-between stage measured it: ``analysis["projected"]`` over the frames, its end
+    key replaced by ``analysis["interval_ends"][interval]`` (that frame through this
+    interval's own camera)."""
+    out = np.array(analysis["projected"][start : end + 1], dtype=np.float64)
+    ends = analysis.get("interval_ends")
+    if ends is not None and len(ends) == len(analysis["keyposes"]) - 1:
+        out[-1] = ends[interval]
+    return out
 
 
 def convert(motion, settings: Optional[Settings] = None, *, source_path: str = "", threads: int = 0,
@@ -185,4 +193,4 @@ def convert(motion, settings: Optional[Settings] = None, *, source_path: str = "
     )
 
 
-__all__ = ["Settings", "ConversionResult", "convert", "setting_infos", "ALIASES"]
+__all__ = ["Settings", "ConversionResult", "convert", "interval_projection", "setting_infos", "ALIASES"]

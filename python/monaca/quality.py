@@ -72,6 +72,7 @@ from typing import Any, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from .baselines import roberts_selection_error
+from .pipeline import interval_projection
 from .curves import dtw_distance
 from .partition import (
     fastest_frame,
@@ -229,15 +230,6 @@ def quality(result, schedule=None, *, fast_threshold: Optional[float] = None,
     ivs = sch.intervals
     K = len(ivs)
 
-    ends = an.get("interval_ends")
-
-    def interval_2d(i: int, iv) -> np.ndarray:
-        # As the pipeline measured it: the end key through this interval's own camera.
-        src = np.array(projected[iv.start : iv.end + 1], dtype=np.float64)
-        if ends is not None and len(ends) == K:
-            src[-1] = ends[i]
-        return src
-
     per_interval: List[List[int]] = [[iv.start, iv.end] for iv in ivs]
     for d in sch.drawings:
         per_interval[d.interval].append(d.source_frame)
@@ -247,7 +239,7 @@ def quality(result, schedule=None, *, fast_threshold: Optional[float] = None,
     weights = an.get("weights")
     if weights is None or len(weights) != K:
         ent, mean = joint_weighting(projected[first:], [k - first for k in keys])
-        weights = [joint_weights(interval_2d(i, iv), ent, mean) for i, iv in enumerate(ivs)]
+        weights = [joint_weights(interval_projection(an, i, iv.start, iv.end), ent, mean) for i, iv in enumerate(ivs)]
     ib = an.get("inbetweens") or []
 
     step, curve_err, lengths = [], [], []
@@ -255,7 +247,7 @@ def quality(result, schedule=None, *, fast_threshold: Optional[float] = None,
     c2s: List[Optional[bool]] = []
     J = projected.shape[1]
     for i, iv in enumerate(ivs):
-        src = interval_2d(i, iv)
+        src = interval_projection(an, i, iv.start, iv.end)
         local = _local(per_interval[i], iv.start, iv.end)
         step.append(stepped_error(src, local))
         curve_err.append(rebuild_error(src, local, iv.curve))

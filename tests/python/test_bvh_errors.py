@@ -5,32 +5,13 @@ from __future__ import annotations
 
 import os
 import random
+from pathlib import Path
 
 import pytest
 
 import monaca
 
-GOOD = """HIERARCHY
-ROOT Hips
-{
-  OFFSET 0 0 0
-  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
-  JOINT Spine
-  {
-    OFFSET 0 10 0
-    CHANNELS 3 Zrotation Xrotation Yrotation
-    End Site
-    {
-      OFFSET 0 5 0
-    }
-  }
-}
-MOTION
-Frames: 2
-Frame Time: 0.0083333
-0 20 0 0 0 0 1 2 3
-1 20 0 0 0 0 4 5 6
-"""
+GOOD = (Path(__file__).resolve().parents[1] / "data" / "two_joints.bvh").read_text()  # shared with fuzz/make_corpus.py
 
 
 def variant(old: str, new: str, count: int = 1) -> str:
