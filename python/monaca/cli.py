@@ -186,7 +186,7 @@ def _frames(text: Optional[str], name: str) -> list:
               help="A JSON file of settings (as in a schedule's \"settings\"); options override it.")
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors.")
 @click.option("--threads", type=click.IntRange(0, 256), default=0, show_default=True,
-              help="Threads choosing the in-betweens (0 = one per CPU); the result is the same for any value.")
+              help="Threads for the in-betweens and the other per-interval/per-frame stages (0 = one per CPU); the result is the same for any value.")
 @_setting_options
 def convert(file, output, schedule_path, convention, fixed_keyposes, keypose_frames, settings_file, quiet, threads,
             **opts):

@@ -174,8 +174,9 @@ def convert(motion, settings: Optional[Settings] = None, *, source_path: str = "
         settings: a :class:`Settings`; keyword ``overrides`` (``koma=2``, ``keyposes=6`` …)
             are applied on top.
         source_path: recorded in the schedule's ``source.path``.
-        threads: threads choosing the key intervals' in-betweens, in [0, 256]; 0 = one per
-            CPU, 1 = the calling thread only. The result is the same for every value.
+        threads: threads for the stages whose items are independent (the key intervals'
+            in-betweens above all; FK, pose triangles, projection, pose edits), in [0, 256];
+            0 = one per CPU, 1 = the calling thread only. The result is the same for every value.
 
     Raises:
         SettingsError: a setting outside its range (named, with the range).

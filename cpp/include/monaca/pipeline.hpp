@@ -64,8 +64,9 @@ struct ConversionResult {
 /// cuts, 2D projection, in-betweens (Algorithm 2 or a baseline), fast motion, koma timing,
 /// torso-twist omission and IK pinning. Throws SettingsError, RoleError or InputError with
 /// a message naming what was wrong. `source_path` only fills the schedule's source.path.
-/// `threads`: how many threads choose the key intervals' in-betweens (the costly stage; each
-/// interval is independent): 0 = as many as the hardware has, 1 = the calling thread only,
+/// `threads`: how many threads run the stages whose items are independent — the key
+/// intervals' in-betweens (the costly stage), FK, the pose triangles, the projection and
+/// the pose edits: 0 = as many as the hardware has, 1 = the calling thread only,
 /// at most kMaxThreads (SettingsError "threads" outside [0, kMaxThreads]). The result does not
 /// depend on it, byte for byte; it is not a setting and is not written to the schedule.
 ConversionResult convert(const Motion& motion, const Settings& settings = {},
