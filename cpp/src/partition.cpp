@@ -21,6 +21,7 @@
 
 #include "monaca/dtw.hpp"
 #include "monaca/error.hpp"
+#include "monaca/speed.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -187,30 +188,10 @@ std::vector<double> joint_weights(const Positions2D& interval, const JointWeight
     return W;
 }
 
+// The spec §3.1 speed of the 2D positions (speed.hpp's distribution at one frame per unit).
 std::vector<double> interval_speed(const Positions2D& interval) {
     check_interval(interval);
-    const int J = interval.num_joints, F = interval.num_frames;
-    std::vector<double> speed(static_cast<std::size_t>(F), 0.0);
-    std::vector<double> d(static_cast<std::size_t>(J));
-    for (int k = 1; k < F; ++k) {
-        double mean = 0.0;
-        for (int j = 0; j < J; ++j) mean += (d[j] = glm::length(interval.at(k, j) - interval.at(k - 1, j)));
-        mean /= J;
-        double var = 0.0;
-        for (double x : d) var += (x - mean) * (x - mean);
-        // Spec §3.1 (as speed.hpp's weighted_speed): relative ε, so equal displacements give
-        // weights ½ and the plain mean.
-        const double sd = std::sqrt(var / J) + 1e-12 * mean;
-        double num = 0.0, den = 0.0;
-        for (double x : d) {
-            const double w = sd > 0.0 ? 1.0 / (1.0 + std::exp(-(x - mean) / sd)) : 0.5;
-            num += w * x;
-            den += w;
-        }
-        speed[k] = den > 0.0 ? num / den : 0.0;
-    }
-    speed[0] = speed[1];
-    return speed;
+    return speed_distribution(interval, 1.0);
 }
 
 int fastest_frame(const Positions2D& interval) {

@@ -4,6 +4,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -117,6 +118,34 @@ TEST_CASE("weighted_speed: sigmoid of the per-frame standardized displacement") 
     CHECK(s[2] == doctest::Approx(expected).epsilon(1e-10));
     // The weighting lets one limb register: well above the unweighted mean joint speed.
     CHECK(s[1] > 1.5 * 30.0 * 0.5 / J);
+}
+
+TEST_CASE("weighted_speed: the sigmoid weights equal std::exp's on many joints") {
+    // 41 joints (more than one block of the vectorized weights, and an odd tail) whose
+    // displacements span 1e-9 … 1e9 per frame, so z reaches its bound √(J − 1) = 6.3 in
+    // frames with one spike; the reference is the formula with std::exp, summed in order.
+    const int J = 41, F = 30;
+    JointScalars d(F, J, 0.0);
+    for (int f = 0; f < F; ++f)
+        for (int j = 0; j < J; ++j)
+            d.at(f, j) = std::pow(10.0, -9.0 + 12.0 * std::fmod(0.37 * j + 0.61 * f, 1.0)) * (1 + (j % 3 == 0 && f % 5 == 0 ? 1e6 : 0));
+    const std::vector<double> s = weighted_speed(d, 120.0);
+    double worst = 0.0;
+    for (int f = 0; f < F; ++f) {
+        double mean = 0.0, var = 0.0;
+        for (int j = 0; j < J; ++j) mean += d.at(f, j);
+        mean /= J;
+        for (int j = 0; j < J; ++j) var += (d.at(f, j) - mean) * (d.at(f, j) - mean);
+        const double sd = std::sqrt(var / J) + 1e-12 * mean;
+        double num = 0.0, den = 0.0;
+        for (int j = 0; j < J; ++j) {
+            const double w = sigmoid((d.at(f, j) - mean) / sd);
+            num += w * d.at(f, j);
+            den += w;
+        }
+        worst = std::max(worst, std::abs(s[f] / (120.0 * num / den) - 1.0));
+    }
+    CHECK(worst < 1e-14);
 }
 
 TEST_CASE("weighted_speed: the weighting does not depend on the unit") {
