@@ -93,6 +93,11 @@ void InbetweenSettings::validate() const {
 namespace {
 
 void check_finite(const Positions2D& p, const char* what) {
+    // x − x is 0 for a finite x and NaN otherwise: one branch-free pass, then the search
+    // for the culprit only when there is one.
+    double probe = 0.0;
+    for (const Vec2& v : p.data) probe += (v.x - v.x) + (v.y - v.y);
+    if (probe == 0.0) return;
     for (int f = 0; f < p.num_frames; ++f)
         for (int j = 0; j < p.num_joints; ++j) {
             const Vec2& v = p.at(f, j);
@@ -422,8 +427,9 @@ double cubic_length(const Cubic& c) {
     return speed_integral(c.c1.x, c.c1.y, 2.0 * c.c2.x, 2.0 * c.c2.y, 3.0 * c.c3.x, 3.0 * c.c3.y);
 }
 
-// Four floats for phase 2d's model (Measure::local_distance): GCC/Clang vector extensions
-// (SSE where available), else a plain struct.
+// Four floats for the estimate's Catmull-Rom curves and phase 2d's model
+// (Measure::local_distance): GCC/Clang vector extensions (SSE where available), else a plain
+// struct.
 #if defined(__GNUC__) || defined(__clang__)
 typedef float F4 __attribute__((vector_size(16)));
 inline F4 f4(float v) { return F4{v, v, v, v}; }
@@ -466,6 +472,14 @@ inline F4 positive_or_zero(F4 t, F4 a) {
 }
 #endif
 
+inline void store4(float* p, F4 v) { std::memcpy(p, &v, sizeof v); }
+// Four differences of doubles, rounded to floats.
+inline F4 diff4(const double* a, const double* b) {
+    float t[4];
+    for (int i = 0; i < 4; ++i) t[i] = static_cast<float>(a[i] - b[i]);
+    return load4(t);
+}
+
 /// The interval's trajectories in a layout the inner loops like, and the work buffers for
 /// rebuilding the curves through any list of chosen frames. The cubics are those of
 /// curves.cpp (natural cubic: the same tridiagonal system, whose factorization depends on
@@ -481,14 +495,33 @@ public:
         double max_path = 0.0;
         for (double p : path) max_path = std::max(max_path, p);
         still_ = !(max_path > still_threshold);
+        // Joints whose trajectories in the interval are the same to the bit (a BVH's zero-
+        // offset joints: CMU's hips appear four times, its hands and feet three or four) share
+        // one active entry with their weights added. D, the curvature and Eq. (2) are linear
+        // in the weights, so this is the same measure (up to rounding) on fewer lanes: 21
+        // instead of 31 trajectories on the CMU skeleton.
+        // (Equal trajectories have equal raw paths to the bit, so only joints of the same
+        // path are compared.)
         double wsum = 0.0;
         for (int j = 0; j < J; ++j) {
             const double w = weights.empty() ? 1.0 : weights[j];
             if (!(w > 0.0) || !(path[j] > 0.0)) continue;
+            int same = -1;
+            for (int a = 0; a < active() && same < 0; ++a) {
+                if (path_[a] != path[j]) continue;
+                bool equal = true;
+                for (int k = 0; k < frames_ && equal; ++k)
+                    equal = std::memcmp(&interval.at(k, j), &interval.at(k, joints_[a]), sizeof(Vec2)) == 0;
+                if (equal) same = a;
+            }
+            wsum += w;
+            if (same >= 0) {
+                weight_[same] += w;
+                continue;
+            }
             joints_.push_back(j);
             weight_.push_back(w);
             path_.push_back(path[j]);
-            wsum += w;
         }
         for (double& w : weight_) w /= wsum;
         const int A = active();
@@ -502,6 +535,8 @@ public:
         // Frame-major copies for estimate(): the active joints of a frame side by side (padded
         // with still zeros to a multiple of 4, so that four joints go through one SSE lane set).
         lanes_ = (A + 3) / 4 * 4;
+        eq2_lanes_.assign(static_cast<std::size_t>(lanes_), 0.0);  // padded with zero weights
+        std::copy(eq2_weight_.begin(), eq2_weight_.end(), eq2_lanes_.begin());
         xs_.assign(static_cast<std::size_t>(frames_) * lanes_, 0.0);
         ys_.assign(static_cast<std::size_t>(frames_) * lanes_, 0.0);
         for (int k = 0; k < frames_; ++k)
@@ -522,13 +557,13 @@ public:
     /// hash and a comparison.
     void distances(const std::vector<int>& L, std::vector<double>& D) { lookup(L, D, kExact); }
 
-    /// The same D with each segment length from fixed 8-point Gauss–Legendre panels (one per
-    /// 16 frames of the segment, at most 8), all active joints at once in single precision
-    /// (compute_estimate): 5–10 times cheaper than distances(), and within about 1e-5 of it
-    /// (relative; up to 3e-4 where a joint's speed nearly vanishes inside a long segment, and
-    /// there that joint's share of the segment is small). What the searches of Algorithm 2,
-    /// the final pass and even spacing compare; every reported D, and the verdict on C1/C2,
-    /// is distances().
+    /// The same D with each segment length from fixed 8-point Gauss–Legendre panels (see
+    /// panels()), all active joints at once in single precision (compute_estimate): 5–10
+    /// times cheaper than distances(), and within about 1e-5 of it in the median (relative;
+    /// the 99.9th percentile is 2e-4 for Catmull-Rom, and up to 1e-2 on a natural cubic
+    /// whose speed nearly vanishes inside a segment, where that joint's share is small).
+    /// What the searches of Algorithm 2, the final pass and even spacing compare; every
+    /// reported D, and the verdict on C1/C2, is distances().
     void estimate(const std::vector<int>& L, std::vector<double>& D) {
         lookup(L, D, type_ == CurveType::Linear ? kExact : kEstimate);
     }
@@ -610,12 +645,38 @@ public:
         return sum;
     }
 
-    /// Eq. (2)'s score of frame k between chosen frames a and b (linear distances).
-    double eq2_score(int k, int a, int b) const {
-        double sum = 0.0;
-        for (int j = 0; j < active(); ++j)
-            sum += eq2_weight_[j] * (glm::length(at(j, k) - at(j, a)) + glm::length(at(j, k) - at(j, b)));
-        return sum;
+    /// Eq. (2)'s scores of the frames k = a + 1 … b − 1 between chosen frames a and b (linear
+    /// distances) into out[k − a − 1]: all active joints of a frame at once, from the
+    /// frame-major copies.
+    void eq2_scores(int a, int b, std::vector<double>& out) const {
+        const std::size_t Wz = static_cast<std::size_t>(lanes_);
+        out.assign(static_cast<std::size_t>(std::max(0, b - a - 1)), 0.0);
+        const double *xa = &xs_[a * Wz], *ya = &ys_[a * Wz], *xb = &xs_[b * Wz], *yb = &ys_[b * Wz];
+        const double* w = eq2_lanes_.data();
+        for (int k = a + 1; k < b; ++k) {
+            const double *xk = &xs_[k * Wz], *yk = &ys_[k * Wz];
+#if defined(__SSE2__) || defined(_M_X64)
+            __m128d acc = _mm_setzero_pd();
+            for (std::size_t l = 0; l < Wz; l += 2) {
+                const __m128d px = _mm_loadu_pd(xk + l), py = _mm_loadu_pd(yk + l);
+                const __m128d ax = _mm_sub_pd(px, _mm_loadu_pd(xa + l)), ay = _mm_sub_pd(py, _mm_loadu_pd(ya + l));
+                const __m128d bx = _mm_sub_pd(px, _mm_loadu_pd(xb + l)), by = _mm_sub_pd(py, _mm_loadu_pd(yb + l));
+                const __m128d da = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(ax, ax), _mm_mul_pd(ay, ay)));
+                const __m128d db = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(bx, bx), _mm_mul_pd(by, by)));
+                acc = _mm_add_pd(acc, _mm_mul_pd(_mm_loadu_pd(w + l), _mm_add_pd(da, db)));
+            }
+            double lanes[2];
+            _mm_storeu_pd(lanes, acc);
+            out[k - a - 1] = lanes[0] + lanes[1];
+#else
+            double sum[2] = {0.0, 0.0};  // the SSE2 path's two lanes, in its order
+            for (std::size_t l = 0; l < Wz; ++l) {
+                const double ax = xk[l] - xa[l], ay = yk[l] - ya[l], bx = xk[l] - xb[l], by = yk[l] - yb[l];
+                sum[l % 2] += w[l] * (std::sqrt(ax * ax + ay * ay) + std::sqrt(bx * bx + by * by));
+            }
+            out[k - a - 1] = sum[0] + sum[1];
+#endif
+        }
     }
 
     /// The weighted chord of frames u < v: Σ_j (W_j/T_j)·|C_j(v) − C_j(u)| (Eq. (2)'s weights).
@@ -870,10 +931,18 @@ private:
     }
 
     // estimate(): the same curves as build(), all active joints at once (joint index fastest),
-    // and each segment's length from ceil(h/16) (at most 8) equal 8-point Gauss–Legendre panels.
-    // One 8-point panel per 16 frames of a segment (at most kMaxPanels): the estimate's
-    // accuracy (Measure::estimate), and part of what the segment memo's key implies.
+    // and each segment's length from equal 8-point Gauss–Legendre panels: one per 16 frames of
+    // the segment (at most kMaxPanels) on a natural cubic, one on a Catmull-Rom segment.
+    // Measured on random placements in the shared clips (relative error of a segment's D,
+    // 99.9th percentile): Catmull-Rom with one panel 1.3e-4 … 2.3e-4 whatever the segment's
+    // length, 1 to 400 frames (its speed is smooth: no cusps), so more panels on long segments
+    // bought nothing; a natural cubic overshoots and its error grows with the length without
+    // them (one panel 1.2e-2 beyond 32 frames, the rule 2e-4 beyond 64).
     static constexpr int kFramesPerPanel = 16;
+    int panels(int frames) const {
+        if (type_ == CurveType::CatmullRom) return 1;
+        return std::clamp((frames + kFramesPerPanel - 1) / kFramesPerPanel, 1, kMaxPanels);
+    }
     void compute_estimate(const std::vector<int>& L, std::vector<double>& D) {
         const int m = static_cast<int>(L.size()) - 1, A = active(), W = lanes_;
         const std::size_t knots = static_cast<std::size_t>(m) + 1, Wz = static_cast<std::size_t>(W);
@@ -1025,8 +1094,7 @@ private:
         seglen_.resize(static_cast<std::size_t>(m) * Wz);
         for (int s = 0; s < m; ++s) {
             if (type_ == CurveType::CatmullRom && !seg_dirty_[s]) continue;  // as computed before, or memoized
-            const NodeTable& nt =
-                node_table(std::clamp((L[s + 1] - L[s] + kFramesPerPanel - 1) / kFramesPerPanel, 1, kMaxPanels));
+            const NodeTable& nt = node_table(panels(L[s + 1] - L[s]));
             lengths(&coef_[s * 6 * Wz], nt.t.data(), nt.w.data(), static_cast<int>(nt.t.size()), &seglen_[s * Wz], W);
             if (type_ == CurveType::CatmullRom && seg_slot_[s] >= 0)
                 std::copy_n(&seglen_[s * Wz], W, &seg_lengths_[static_cast<std::size_t>(seg_slot_[s]) * Wz]);
@@ -1087,16 +1155,24 @@ private:
     // lengths and slopes of the segments touching a changed knot, tangents of the knots
     // within one of one (the end tangents also look two knots in), and the speed polynomial
     // of every segment whose inputs changed (seg_dirty_, which the length loop follows).
+    // Single precision from the chords on, four joints at a time: a chord is the difference
+    // of two double positions (so no cancellation is left for floats to amplify), and the
+    // rest — two square roots, slopes, tangents, coefficients — loses about 1e-7 relative,
+    // while the speed polynomial was rounded to single precision anyway. The estimate only
+    // ranks placements (every reported D is distances()), and this part of it was a quarter
+    // of the in-between search in double precision.
     template <class XF, class YF>
     void estimate_catmull_rom(const std::vector<int>& L, XF X, YF Y) {
         const int m = static_cast<int>(L.size()) - 1, W = lanes_;
         const std::size_t knots = static_cast<std::size_t>(m) + 1, Wz = static_cast<std::size_t>(W);
         const auto dirty = [&](int i) { return i >= 0 && i <= m && knot_dirty_[i]; };
-        edu_.resize(static_cast<std::size_t>(m) * Wz);
-        sx_.resize(static_cast<std::size_t>(m) * Wz);
-        sy_.resize(static_cast<std::size_t>(m) * Wz);
-        tx_.resize(knots * Wz);
-        ty_.resize(knots * Wz);
+        cxf_.resize(static_cast<std::size_t>(m) * Wz);
+        cyf_.resize(static_cast<std::size_t>(m) * Wz);
+        duf_.resize(static_cast<std::size_t>(m) * Wz);
+        sxf_.resize(static_cast<std::size_t>(m) * Wz);
+        syf_.resize(static_cast<std::size_t>(m) * Wz);
+        txf_.resize(knots * Wz);
+        tyf_.resize(knots * Wz);
         chord_dirty_.assign(static_cast<std::size_t>(m), 0);
         tangent_dirty_.assign(knots, 0);
         seg_dirty_.assign(static_cast<std::size_t>(m), 0);
@@ -1139,134 +1215,65 @@ private:
 
         for (int s = 0; s < m; ++s) {
             if (!chord_dirty_[s]) continue;
-            const double* __restrict x0 = X(s);
-            const double* __restrict x1 = X(s + 1);
-            const double* __restrict y0 = Y(s);
-            const double* __restrict y1 = Y(s + 1);
-            double* __restrict du = &edu_[s * Wz];
-            double* __restrict sx = &sx_[s * Wz];
-            double* __restrict sy = &sy_[s * Wz];
-#if defined(__SSE2__) || defined(_M_X64)
-            // Two lanes at a time; IEEE sqrt and division are exact-rounded in SSE2 as in
-            // scalar code, and the mask stands for the scalar branch, so the values are the
-            // same to the bit.
-            for (int a = 0; a < W; a += 2) {
-                const __m128d cx = _mm_sub_pd(_mm_loadu_pd(x1 + a), _mm_loadu_pd(x0 + a));
-                const __m128d cy = _mm_sub_pd(_mm_loadu_pd(y1 + a), _mm_loadu_pd(y0 + a));
-                const __m128d d = _mm_sqrt_pd(_mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(cx, cx), _mm_mul_pd(cy, cy))));
-                const __m128d pos = _mm_cmpgt_pd(d, _mm_setzero_pd());
-                _mm_storeu_pd(du + a, d);
-                _mm_storeu_pd(sx + a, _mm_and_pd(pos, _mm_div_pd(cx, d)));
-                _mm_storeu_pd(sy + a, _mm_and_pd(pos, _mm_div_pd(cy, d)));
+            const double *x0 = X(s), *x1 = X(s + 1), *y0 = Y(s), *y1 = Y(s + 1);
+            const std::size_t o = s * Wz;
+            for (int a = 0; a < W; a += 4) {
+                const F4 cx = diff4(x1 + a, x0 + a), cy = diff4(y1 + a, y0 + a);
+                const F4 du = sqrt4(sqrt4(cx * cx + cy * cy));
+                const F4 inv = f4(1.0f) / max4(du, f4(1e-30f));  // du = 0: the chord is 0 too
+                store4(&cxf_[o + a], cx);
+                store4(&cyf_[o + a], cy);
+                store4(&duf_[o + a], du);
+                store4(&sxf_[o + a], cx * inv);
+                store4(&syf_[o + a], cy * inv);
             }
-#else
-            for (int a = 0; a < W; ++a) {
-                const double cx = x1[a] - x0[a], cy = y1[a] - y0[a];
-                du[a] = std::sqrt(std::sqrt(cx * cx + cy * cy));
-                sx[a] = du[a] > 0.0 ? cx / du[a] : 0.0;
-                sy[a] = du[a] > 0.0 ? cy / du[a] : 0.0;
-            }
-#endif
         }
+        auto S = [&](const std::vector<float>& v, int i, int a) { return load4(&v[i * Wz + a]); };
         if (m == 1) {
             if (tangent_dirty_[0])
-                for (int a = 0; a < W; ++a) {
-                    tx_[a] = tx_[Wz + a] = sx_[a];
-                    ty_[a] = ty_[Wz + a] = sy_[a];
+                for (int a = 0; a < W; a += 4) {
+                    store4(&txf_[a], S(sxf_, 0, a));
+                    store4(&txf_[Wz + a], S(sxf_, 0, a));
+                    store4(&tyf_[a], S(syf_, 0, a));
+                    store4(&tyf_[Wz + a], S(syf_, 0, a));
                 }
         } else {
             for (int i = 1; i < m; ++i) {
                 if (!tangent_dirty_[i]) continue;
-                const double* __restrict d0p = &edu_[(i - 1) * Wz];
-                const double* __restrict d1p = &edu_[i * Wz];
-                const double* __restrict sx0 = &sx_[(i - 1) * Wz];
-                const double* __restrict sx1 = &sx_[i * Wz];
-                const double* __restrict sy0 = &sy_[(i - 1) * Wz];
-                const double* __restrict sy1 = &sy_[i * Wz];
-                double* __restrict tx = &tx_[i * Wz];
-                double* __restrict ty = &ty_[i * Wz];
-#if defined(__SSE2__) || defined(_M_X64)
-                for (int a = 0; a < W; a += 2) {  // as the chords above: the same values
-                    const __m128d d0 = _mm_loadu_pd(d0p + a), d1 = _mm_loadu_pd(d1p + a);
-                    const __m128d sum = _mm_add_pd(d0, d1);
-                    const __m128d pos = _mm_cmpgt_pd(sum, _mm_setzero_pd());
-                    const __m128d nx = _mm_add_pd(_mm_mul_pd(d1, _mm_loadu_pd(sx0 + a)), _mm_mul_pd(d0, _mm_loadu_pd(sx1 + a)));
-                    const __m128d ny = _mm_add_pd(_mm_mul_pd(d1, _mm_loadu_pd(sy0 + a)), _mm_mul_pd(d0, _mm_loadu_pd(sy1 + a)));
-                    _mm_storeu_pd(tx + a, _mm_and_pd(pos, _mm_div_pd(nx, sum)));
-                    _mm_storeu_pd(ty + a, _mm_and_pd(pos, _mm_div_pd(ny, sum)));
+                for (int a = 0; a < W; a += 4) {
+                    const F4 d0 = S(duf_, i - 1, a), d1 = S(duf_, i, a);
+                    const F4 inv = f4(1.0f) / max4(d0 + d1, f4(1e-30f));
+                    store4(&txf_[i * Wz + a], (d1 * S(sxf_, i - 1, a) + d0 * S(sxf_, i, a)) * inv);
+                    store4(&tyf_[i * Wz + a], (d1 * S(syf_, i - 1, a) + d0 * S(syf_, i, a)) * inv);
                 }
-#else
-                for (int a = 0; a < W; ++a) {
-                    const double d0 = d0p[a], d1 = d1p[a], sum = d0 + d1;
-                    tx[a] = sum > 0.0 ? (d1 * sx0[a] + d0 * sx1[a]) / sum : 0.0;
-                    ty[a] = sum > 0.0 ? (d1 * sy0[a] + d0 * sy1[a]) / sum : 0.0;
-                }
-#endif
             }
             if (tangent_dirty_[0])
-                for (int a = 0; a < W; ++a) {
-                    tx_[a] = 1.5 * sx_[a] - 0.5 * tx_[Wz + a];
-                    ty_[a] = 1.5 * sy_[a] - 0.5 * ty_[Wz + a];
+                for (int a = 0; a < W; a += 4) {
+                    store4(&txf_[a], f4(1.5f) * S(sxf_, 0, a) - f4(0.5f) * S(txf_, 1, a));
+                    store4(&tyf_[a], f4(1.5f) * S(syf_, 0, a) - f4(0.5f) * S(tyf_, 1, a));
                 }
             if (tangent_dirty_[m])
-                for (int a = 0; a < W; ++a) {
-                    const std::size_t e = m * Wz + a, l = (m - 1) * Wz + a;
-                    tx_[e] = 1.5 * sx_[l] - 0.5 * tx_[l];
-                    ty_[e] = 1.5 * sy_[l] - 0.5 * ty_[l];
+                for (int a = 0; a < W; a += 4) {
+                    store4(&txf_[m * Wz + a], f4(1.5f) * S(sxf_, m - 1, a) - f4(0.5f) * S(txf_, m - 1, a));
+                    store4(&tyf_[m * Wz + a], f4(1.5f) * S(syf_, m - 1, a) - f4(0.5f) * S(tyf_, m - 1, a));
                 }
         }
+        // c1 = t0, c2 = 3Δ − 2t0 − t1, c3 = −2Δ + t0 + t1 (the speed's coefficients: c1,
+        // 2 c2, 3 c3), with the tangents scaled by the segment's parameter length du.
         for (int s = 0; s < m; ++s) {
             if (!seg_dirty_[s]) continue;
-            float* __restrict c = &coef_[s * 6 * Wz];
-            const double* __restrict du = &edu_[s * Wz];
-            const double* __restrict tx0 = &tx_[s * Wz];
-            const double* __restrict ty0 = &ty_[s * Wz];
-            const double* __restrict tx1 = &tx_[(s + 1) * Wz];
-            const double* __restrict ty1 = &ty_[(s + 1) * Wz];
-            const double* __restrict x0 = X(s);
-            const double* __restrict x1 = X(s + 1);
-            const double* __restrict y0 = Y(s);
-            const double* __restrict y1 = Y(s + 1);
-            // c1 = t0, c2 = 3Δ − 2t0 − t1, c3 = −2Δ + t0 + t1 (the speed's coefficients: c1,
-            // 2 c2, 3 c3), each rounded to single precision as the lengths are taken in it.
-#if defined(__SSE2__) || defined(_M_X64)
-            // Four lanes at a time (W is a multiple of 4): the same double operations as the
-            // scalar loop below, and cvtpd2ps rounds as static_cast<float> does.
-            const __m128d two = _mm_set1_pd(2.0), three = _mm_set1_pd(3.0), mtwo = _mm_set1_pd(-2.0);
-            auto store4 = [](float* out, __m128d lo, __m128d hi) {
-                _mm_storeu_ps(out, _mm_movelh_ps(_mm_cvtpd_ps(lo), _mm_cvtpd_ps(hi)));
-            };
+            float* c = &coef_[s * 6 * Wz];
             for (int a = 0; a < W; a += 4) {
-                __m128d v[6][2];
-                for (int h = 0; h < 2; ++h) {
-                    const int b = a + 2 * h;
-                    const __m128d d = _mm_loadu_pd(du + b);
-                    const __m128d t0x = _mm_mul_pd(d, _mm_loadu_pd(tx0 + b)), t0y = _mm_mul_pd(d, _mm_loadu_pd(ty0 + b));
-                    const __m128d t1x = _mm_mul_pd(d, _mm_loadu_pd(tx1 + b)), t1y = _mm_mul_pd(d, _mm_loadu_pd(ty1 + b));
-                    const __m128d dx = _mm_sub_pd(_mm_loadu_pd(x1 + b), _mm_loadu_pd(x0 + b));
-                    const __m128d dy = _mm_sub_pd(_mm_loadu_pd(y1 + b), _mm_loadu_pd(y0 + b));
-                    v[0][h] = t0x;
-                    v[1][h] = t0y;
-                    v[2][h] = _mm_mul_pd(two, _mm_sub_pd(_mm_sub_pd(_mm_mul_pd(three, dx), _mm_mul_pd(two, t0x)), t1x));
-                    v[3][h] = _mm_mul_pd(two, _mm_sub_pd(_mm_sub_pd(_mm_mul_pd(three, dy), _mm_mul_pd(two, t0y)), t1y));
-                    v[4][h] = _mm_mul_pd(three, _mm_add_pd(_mm_add_pd(_mm_mul_pd(mtwo, dx), t0x), t1x));
-                    v[5][h] = _mm_mul_pd(three, _mm_add_pd(_mm_add_pd(_mm_mul_pd(mtwo, dy), t0y), t1y));
-                }
-                for (int r = 0; r < 6; ++r) store4(c + r * W + a, v[r][0], v[r][1]);
+                const F4 d = S(duf_, s, a), dx = S(cxf_, s, a), dy = S(cyf_, s, a);
+                const F4 t0x = d * S(txf_, s, a), t0y = d * S(tyf_, s, a);
+                const F4 t1x = d * S(txf_, s + 1, a), t1y = d * S(tyf_, s + 1, a);
+                store4(c + a, t0x);
+                store4(c + W + a, t0y);
+                store4(c + 2 * W + a, f4(2.0f) * (f4(3.0f) * dx - f4(2.0f) * t0x - t1x));
+                store4(c + 3 * W + a, f4(2.0f) * (f4(3.0f) * dy - f4(2.0f) * t0y - t1y));
+                store4(c + 4 * W + a, f4(3.0f) * (t0x + t1x - f4(2.0f) * dx));
+                store4(c + 5 * W + a, f4(3.0f) * (t0y + t1y - f4(2.0f) * dy));
             }
-#else
-            for (int a = 0; a < W; ++a) {
-                const double t0x = du[a] * tx0[a], t0y = du[a] * ty0[a];
-                const double t1x = du[a] * tx1[a], t1y = du[a] * ty1[a];
-                const double dx = x1[a] - x0[a], dy = y1[a] - y0[a];
-                c[a] = static_cast<float>(t0x);
-                c[W + a] = static_cast<float>(t0y);
-                c[2 * W + a] = static_cast<float>(2.0 * (3.0 * dx - 2.0 * t0x - t1x));
-                c[3 * W + a] = static_cast<float>(2.0 * (3.0 * dy - 2.0 * t0y - t1y));
-                c[4 * W + a] = static_cast<float>(3.0 * (-2.0 * dx + t0x + t1x));
-                c[5 * W + a] = static_cast<float>(3.0 * (-2.0 * dy + t0y + t1y));
-            }
-#endif
         }
     }
 
@@ -1451,7 +1458,7 @@ private:
     int frames_, N_;
     bool still_ = false;
     std::vector<int> joints_;
-    std::vector<double> weight_, path_, eq2_weight_;
+    std::vector<double> weight_, path_, eq2_weight_, eq2_lanes_;
     std::vector<Vec2> pos_;
     // Remembered placements (direct-mapped by hash).
     struct Memo {
@@ -1467,13 +1474,13 @@ private:
     std::vector<double> len_, cprime_, denom_, lower_, du_;
     // estimate(): frame-major positions and its work arrays (index knot or segment × lanes_).
     int lanes_ = 0;
-    std::vector<double> xs_, ys_, px_, py_, rx_, ry_, mx_, my_, tx_, ty_, sx_, sy_;
+    std::vector<double> xs_, ys_, px_, py_, rx_, ry_, mx_, my_;
     std::vector<float> coef_, seglen_;
     // Phase 2d's frozen model (freeze()): positions, joint factors, second derivatives.
     std::vector<float> xf_, yf_, fscale_, fMx_, fMy_;
     // estimate()'s Catmull-Rom cache: the placement last estimated and what changed since.
     std::vector<int> est_frames_;
-    std::vector<double> edu_;
+    std::vector<float> cxf_, cyf_, duf_, sxf_, syf_, txf_, tyf_;
     // The segment memo (estimate_catmull_rom): knots (s − 1, s, s + 1, s + 2) → lengths.
     static constexpr std::size_t kSegSlots = 2048;
     std::vector<int> seg_keys_, seg_slot_;
@@ -1601,29 +1608,36 @@ private:
     void estimate(const std::vector<int>& L) { m_.estimate(L, D_); }
     void exact(const std::vector<int>& L) { m_.distances(L, D_); }
 
-    // n = 1 (Algorithm 2 lines 3–6): candidate at k_h, d_p, d_q, then the frame whose ratio
-    // of new distances is closest to 1/d_p : 1/d_q over all frames 1..N−1 (line 6 is an
-    // argmin over the whole range, which also fixes the direction: the candidate moves into
-    // the longer segment, so the segment containing k_h becomes the longer one). The error is
-    // measured on shares: |d'_0/(d'_0 + d'_1) − d_q/(d_p + d_q)| (decision: bounded, and the
-    // same for either orientation of the ratio).
+    // n = 1 (Algorithm 2 lines 3–6): candidate at k_h, d_p, d_q, then "move the candidate in
+    // the direction that swaps their order, to the frame whose ratio of the two new distances
+    // is closest to 1/d_p : 1/d_q" (§5.2): the candidate walks into the longer segment, frame
+    // by frame, until the shares have crossed the target (or a key is next), and the frame of
+    // least error on that walk is chosen (ties: the nearer to k_h). The error is measured on
+    // shares: |d'_0/(d'_0 + d'_1) − d_q/(d_p + d_q)| (decision: bounded, and the same for
+    // either orientation of the ratio). Walking only as far as the crossing (instead of
+    // scanning every frame, as an earlier version did) is the paper's wording, and it gives
+    // the same frame wherever the share grows with the candidate's frame.
     void first_point() {
         L_ = {0, std::clamp(kh_, 1, N_ - 1), N_};
         eval(L_);
         const double total = D_[0] + D_[1];
         const double target = total > 0.0 ? D_[1] / total : 0.5;
+        const double share0 = total > 0.0 ? D_[0] / total : 0.5;
         int best = L_[1];
-        double best_err = std::numeric_limits<double>::infinity();
+        double best_err = std::abs(share0 - target);
+        if (share0 == target) return;
+        const int dir = share0 < target ? +1 : -1;  // segment 0 must grow: move right
         std::vector<int> trial = L_;
-        for (int k = 1; k <= N_ - 1; ++k) {
+        for (int k = L_[1] + dir; k >= 1 && k <= N_ - 1; k += dir) {  // at most N − 2 steps
             trial[1] = k;
             eval(trial);
-            const double err = std::abs(D_[0] / (D_[0] + D_[1]) - target);
-            if (err < best_err - 1e-15 ||
-                (std::abs(err - best_err) <= 1e-15 && std::abs(k - kh_) < std::abs(best - kh_))) {
+            const double share = D_[0] / (D_[0] + D_[1]);
+            const double err = std::abs(share - target);
+            if (err < best_err - 1e-15) {
                 best_err = err;
                 best = k;
             }
+            if ((share - target) * dir >= 0.0) break;  // crossed
         }
         L_[1] = best;
     }
@@ -1739,6 +1753,7 @@ private:
             if (M + 1 + d <= last - 1) order.push_back(M + 1 + d);
         }
         std::vector<std::pair<double, int>> cand;
+        std::vector<double> scores;
         const double rmax = settings_.max_adjacent_ratio;
         for (int i : order) {
             const int a = L_[i - 1], b = L_[i + 1], cur = L_[i];
@@ -1746,33 +1761,50 @@ private:
             const bool left_side = i < M;
             const int inner = left_side ? i : i - 1, outer = left_side ? i - 1 : i;
             const int inner_nb = left_side ? i + 1 : i - 2;
+            // Only the frames scoring above the point's own are candidates (see below).
+            m_.eq2_scores(a, b, scores);
+            const double own = scores[cur - a - 1];
             cand.clear();
-            for (int k = a + 1; k < b; ++k) cand.emplace_back(m_.eq2_score(k, a, b), k);
+            for (int k = a + 1; k < b; ++k)
+                if (scores[k - a - 1] > own) cand.emplace_back(scores[k - a - 1], k);
             std::sort(cand.begin(), cand.end(), [&](const auto& x, const auto& y) {
                 if (x.first != y.first) return x.first > y.first;
                 return std::abs(x.second - cur) < std::abs(y.second - cur);
             });
-            // The argmax of Eq. (2) among the qualifying frames; when none qualifies, the
-            // frame that breaks the local order least (so the final pass has less to do).
-            int fallback = cur;
-            double fallback_bad = std::numeric_limits<double>::infinity();
-            bool placed = false;
-            for (const auto& entry : cand) {
-                const int k = entry.second;
+            // The argmax of Eq. (2) among the qualifying frames that score above the point's
+            // own frame. When none qualifies, the point stays — if its own frame qualifies —
+            // or walks one frame at a time toward the side where the local order breaks less,
+            // to the first qualifying frame or while the breach falls (so the final pass has
+            // less to do). (An earlier version tried every frame of the gap, which often none
+            // qualifies for: most of Algorithm 2's time for no better result after the final
+            // pass.) At most b − a evaluations each way.
+            auto qualifies = [&](int k, double* bad) {
                 L_[i] = k;
                 eval(L_);
-                const double bad = std::max(0.0, D_[outer] - D_[inner]) + std::max(0.0, D_[inner] - D_[inner_nb]);
-                if (bad <= kDistanceTolerance && ratio(D_[inner], D_[outer]) <= rmax &&
-                    ratio(D_[inner_nb], D_[inner]) <= rmax) {
-                    placed = true;
-                    break;
+                *bad = std::max(0.0, D_[outer] - D_[inner]) + std::max(0.0, D_[inner] - D_[inner_nb]);
+                return *bad <= kDistanceTolerance && ratio(D_[inner], D_[outer]) <= rmax &&
+                       ratio(D_[inner_nb], D_[inner]) <= rmax;
+            };
+            bool placed = false;
+            double bad = 0.0;
+            for (const auto& entry : cand)
+                if ((placed = qualifies(entry.second, &bad))) break;
+            if (placed || qualifies(cur, &bad)) continue;
+            int best = cur;
+            double best_bad = bad;
+            for (int dir : {-1, +1}) {
+                for (int k = cur + dir; k > a && k < b; k += dir) {
+                    if ((placed = qualifies(k, &bad))) {
+                        best = k;
+                        break;
+                    }
+                    if (!(bad < best_bad - 1e-15)) break;
+                    best_bad = bad;
+                    best = k;
                 }
-                if (bad < fallback_bad) {
-                    fallback_bad = bad;
-                    fallback = k;
-                }
+                if (placed || best != cur) break;  // the first side helped: the other is worse
             }
-            if (!placed) L_[i] = fallback;
+            L_[i] = best;
         }
     }
 
@@ -2322,7 +2354,7 @@ private:
         for (int k = 1; k <= N_; ++k) cum[k] = cum[k - 1] + density[k];
         // Segments of any length while the program is small, else at most window() frames.
         const int W = static_cast<double>(n + 1) * N_ * N_ <= 4e6 ? N_ : window(n);
-        return program([&](int u, int v) { return cum[v] - cum[u]; }, rho, min_len, W, n, out);
+        return program<true>([&](int u, int v) { return cum[v] - cum[u]; }, rho, min_len, W, n, out);
     }
 
     // The longest segment the programs consider when N·N·n is large.
@@ -2352,7 +2384,11 @@ private:
     // left of the maximum segment [a, b] the costs grow by at least ρ toward it; right of it
     // they shrink by at least ρ toward N. Among the feasible (a, b, count on the left), the
     // one whose maximum segment is smallest (the gentlest tsume that works).
-    template <class Cost>
+    // kNested: c(u, v) never grows when u rises or v falls (an additive cost of a positive
+    // density), so a cell's best predecessor is the feasible one nearest to it: the scans run
+    // from there and stop after it (and after the frames of exactly equal cost, to keep the
+    // tie-break of the full scan) instead of covering the whole window.
+    template <bool kNested = false, class Cost>
     bool program(const Cost& c, double rho, int min_len, int W, int n, std::vector<int>& out) {
         const int F = N_ + 1, K = n + 1;  // at most n segments on one side
         const double inf = std::numeric_limits<double>::infinity();
@@ -2360,31 +2396,75 @@ private:
         right_.assign(static_cast<std::size_t>(F) * K, inf);
         lpar_.assign(static_cast<std::size_t>(F) * K, -1);
         rpar_.assign(static_cast<std::size_t>(F) * K, -1);
-        auto idx = [&](int f, int i) { return static_cast<std::size_t>(f) * K + i; };
+        // Count-major tables (a count's row is contiguous for the inner loops), and each
+        // cell's minimum kept in a local until its loop ends.
+        auto idx = [&](int f, int i) { return static_cast<std::size_t>(i) * F + f; };
         left_[idx(0, 0)] = 0.0;
-        for (int i = 1; i < K; ++i)
-            for (int v = i * min_len; v < kh_; ++v)  // a left segment ends before step k_h
-                for (int u = std::max((i - 1) * min_len, v - W); u <= v - min_len; ++u) {
-                    const double prev = left_[idx(u, i - 1)];
-                    if (prev == inf) continue;
-                    const double cc = c(u, v);
-                    if (rho * prev <= cc && cc < left_[idx(v, i)]) {
-                        left_[idx(v, i)] = cc;
-                        lpar_[idx(v, i)] = u;
+        for (int i = 1; i < K; ++i) {
+            const double* prev_row = &left_[idx(0, i - 1)];
+            for (int v = i * min_len; v < kh_; ++v) {  // a left segment ends before step k_h
+                double best = inf;
+                int arg = -1;
+                const int lo = std::max((i - 1) * min_len, v - W);
+                if (kNested) {
+                    for (int u = v - min_len; u >= lo; --u) {
+                        const double prev = prev_row[u];
+                        if (prev == inf) continue;
+                        const double cc = c(u, v);
+                        if (arg >= 0 && cc != best) break;  // past the run of the least cost
+                        if (rho * prev <= cc && (arg < 0 || cc <= best)) {
+                            best = cc;
+                            arg = u;  // the smallest u of that cost, as the full scan's
+                        }
+                    }
+                } else {
+                    for (int u = lo; u <= v - min_len; ++u) {
+                        const double prev = prev_row[u];
+                        if (prev == inf) continue;
+                        const double cc = c(u, v);
+                        if (rho * prev <= cc && cc < best) {
+                            best = cc;
+                            arg = u;
+                        }
                     }
                 }
+                left_[idx(v, i)] = best;
+                lpar_[idx(v, i)] = arg;
+            }
+        }
         right_[idx(N_, 0)] = 0.0;
-        for (int i = 1; i < K; ++i)
-            for (int u = N_ - i * min_len; u >= kh_; --u)
-                for (int v = std::min(N_ - (i - 1) * min_len, u + W); v >= u + min_len; --v) {
-                    const double prev = right_[idx(v, i - 1)];
-                    if (prev == inf) continue;
-                    const double cc = c(u, v);
-                    if (rho * prev <= cc && cc < right_[idx(u, i)]) {
-                        right_[idx(u, i)] = cc;
-                        rpar_[idx(u, i)] = v;
+        for (int i = 1; i < K; ++i) {
+            const double* prev_row = &right_[idx(0, i - 1)];
+            for (int u = N_ - i * min_len; u >= kh_; --u) {
+                double best = inf;
+                int arg = -1;
+                const int hi = std::min(N_ - (i - 1) * min_len, u + W);
+                if (kNested) {
+                    for (int v = u + min_len; v <= hi; ++v) {
+                        const double prev = prev_row[v];
+                        if (prev == inf) continue;
+                        const double cc = c(u, v);
+                        if (arg >= 0 && cc != best) break;
+                        if (rho * prev <= cc && (arg < 0 || cc <= best)) {
+                            best = cc;
+                            arg = v;  // the largest v of that cost, as the full scan's
+                        }
+                    }
+                } else {
+                    for (int v = hi; v >= u + min_len; --v) {
+                        const double prev = prev_row[v];
+                        if (prev == inf) continue;
+                        const double cc = c(u, v);
+                        if (rho * prev <= cc && cc < best) {
+                            best = cc;
+                            arg = v;
+                        }
                     }
                 }
+                right_[idx(u, i)] = best;
+                rpar_[idx(u, i)] = arg;
+            }
+        }
         double best = inf;
         int ba = -1, bb = -1, bi = -1;
         for (int i = 0; i <= n; ++i)
