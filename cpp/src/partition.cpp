@@ -26,6 +26,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <initializer_list>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -1840,6 +1841,13 @@ private:
     //       rebuilt around each placement it finds, from the best placement and from those
     //       2a and 2b built. Added for the dense mocap cases that 2a–2c left (issue 4: 14 of
     //       1753 → 1; see Infeasibility in partition.hpp).
+    //   2e. Only where 2d left V above 0: 2d's walk from the same placements with windows of
+    //       ±4, ±5, ±6 frames, and for the natural spline a model whose far knots (s − 2,
+    //       s + 3) move with their neighbours instead of staying (see window_round), then
+    //       again from the best placement while that lowers V (at most kWideRestarts more
+    //       walks), within kWideBudget model segments. Added for the last cases of issue 4
+    //       (natural cubic 1 → 0, Catmull-Rom 3 → 0 of 1753); the results of every other case
+    //       are 2d's to the bit (2e does not run there).
     //
     // Phase 3, verdict on D: when the estimate accepted a placement that D does not (a tie
     // within the estimate's accuracy), phases 1 and 2 run again from the greedy placement on
@@ -1949,12 +1957,35 @@ private:
                 if (!(best_v > 0.0)) break;
                 int mv = 0;
                 std::vector<int> found = best;
-                const double vv = window_program(center, found, best_v, &mv, on_d);
+                const double vv = window_program(center, found, best_v, &mv, on_d, {2, 3}, kWindowBudget, false);
                 if (vv < best_v) {
                     best = found;
                     best_v = vv;
                     best_moves += mv;
                     fallback = true;
+                }
+            }
+            // Phase 2e: 2d's walk again from the same placements, with windows of ±4 … ±6 and
+            // the natural spline's far knots following their neighbours, then from the best
+            // placement while the walk before lowered V (at most kWideRestarts walks more):
+            // only where 2d left V above 0 (every other result is 2d's, to the bit), on a
+            // budget of its own.
+            if (best_v > 0.0) {
+                const long budget = wevals_ + kWideBudget;
+                bool lowered = true;
+                for (std::size_t c = 0; best_v > 0.0 && c < centers.size() + kWideRestarts; ++c) {
+                    if (c >= centers.size() && !lowered) break;
+                    const std::vector<int> from = c < centers.size() ? centers[c] : best;
+                    int mv = 0;
+                    std::vector<int> found = best;
+                    const double vv = window_program(from, found, best_v, &mv, on_d, {4, 5, 6}, budget, true);
+                    lowered = vv < best_v;
+                    if (lowered) {
+                        best = found;
+                        best_v = vv;
+                        best_moves += mv;
+                        fallback = true;
+                    }
                 }
             }
             L = best;
@@ -2111,14 +2142,24 @@ private:
     // move a knot from one end of the interval to the other, and those placements spread the
     // knots differently. On the shared clips the best placement alone left 7 of the 14 cases
     // phase 2d runs on, with the last placements of 2a and 2b 4, with all of them 1.
-    double window_program(const std::vector<int>& center, std::vector<int>& L, double v, int* moves, bool on_d) {
+    //
+    // Phase 2e calls it with `reaches` 4, 5, 6, its own `budget` and `follow` (window_round).
+    // The wider windows alone met the three Catmull-Rom cases that 2d left (its model is
+    // exact there but for T_j); for the natural spline the far knots, held while their
+    // neighbours move up to six frames, made the model err by more than the margins: on
+    // 002_08.bvh [1224, 1498] n = 53 the model's feasible placements, measured, reversed one
+    // pair by 0.4% again and again and the walk stayed at V ≈ 3e-5, even with four times the
+    // budget; with the far knots following, its first walk met C1/C2. Each walk is bounded
+    // as in 2d (at most 6 rounds per reach, so 18 rounds).
+    double window_program(const std::vector<int>& center, std::vector<int>& L, double v, int* moves, bool on_d,
+                          std::initializer_list<int> reaches, long budget, bool follow) {
         std::vector<int> cur = center;
-        for (int reach : {2, 3}) {
+        for (int reach : reaches) {
             std::vector<std::vector<int>> visited{cur};
             int idle = 0;  // rounds in a row without a lower V
             for (int round = 0; round < 6 && v > 0.0 && idle < 2; ++round) {
                 std::vector<int> trial;
-                if (wevals_ >= kWindowBudget || !window_round(cur, reach, on_d, trial)) break;
+                if (wevals_ >= budget || !window_round(cur, reach, on_d, follow, trial)) break;
                 // A placement seen before: the walk cycles (each round is deterministic).
                 if (std::find(visited.begin(), visited.end(), trial) != visited.end()) break;
                 visited.push_back(trial);
@@ -2139,9 +2180,9 @@ private:
         return v;
     }
 
-    // One program of phase 2d around `L`; false when the model allows no placement other
-    // than L itself (or none at all).
-    bool window_round(const std::vector<int>& L, int R, bool on_d, std::vector<int>& out) {
+    // One program of phase 2d (phase 2e: `follow`, see raw below) around `L`; false when the
+    // model allows no placement other than L itself (or none at all).
+    bool window_round(const std::vector<int>& L, int R, bool on_d, bool follow, std::vector<int>& out) {
         const int m = static_cast<int>(L.size()) - 1, O = 2 * R + 1, O2 = O * O, S = O2 * O;
         if (m < 2 || !m_.freeze(L)) return false;
         measure(L, on_d);
@@ -2158,10 +2199,13 @@ private:
         wcost_.assign(static_cast<std::size_t>(m) * O2 * O2, nan);
         auto raw = [&](int s, int a, int b, int c, int e) {
             // Knots s − 2 and s + 3 stay where they are in L (moved aside when a neighbour's
-            // offset passes them: only the model's far knots, never a placement).
+            // offset passes them: only the model's far knots, never a placement), or with
+            // `follow` (phase 2e) move by the offsets of knots s − 1 and s + 2, within the
+            // interval, their second derivatives still L's. Only the natural spline reads them.
             int x[6] = {-1, pos(s - 1, a), pos(s, b), pos(s + 1, c), pos(s + 2, e), -1};
-            if (s - 2 >= 0) x[0] = s - 2 == 0 ? 0 : std::min(L[s - 2], x[1] - 1);
-            if (s + 3 <= m) x[5] = s + 3 == m ? N_ : std::max(L[s + 3], x[4] + 1);
+            const int lo = follow ? a : 0, hi = follow ? e : 0;
+            if (s - 2 >= 0) x[0] = s - 2 == 0 ? 0 : std::max(0, std::min(L[s - 2] + lo, x[1] - 1));
+            if (s + 3 <= m) x[5] = s + 3 == m ? N_ : std::min(N_, std::max(L[s + 3] + hi, x[4] + 1));
             return m_.local_distance(x, s, m);
         };
         wcorr_.assign(static_cast<std::size_t>(m), 0.0);
@@ -2463,6 +2507,15 @@ private:
     // m·(2·reach + 1)^4; each round also runs at most 13 programs on the segments it
     // evaluated). On the shared clips the passes that reach phase 2d evaluate 5e3–8e5.
     static constexpr long kWindowBudget = 1500000;
+    // Phase 2e's budget, on top of what 2d evaluated: its rounds (at most m·13^4 model
+    // segments each, at ±6) likewise start only below it; and its walks: one per starting
+    // placement of 2d (at most 13: the best, 6 of 2a, 6 of 2b) and at most kWideRestarts
+    // from the best. On the shared clips the passes that reach 2e evaluate 9e4–2.3e6 model
+    // segments (about 0.3 µs each, programs included). With 2d switched off (a test of 2e
+    // alone), half this budget left 4 natural-cubic and 3 Catmull-Rom dense cases of
+    // 002_08.bvh, this one 1 natural-cubic case (n = 49); with 2d, none.
+    static constexpr long kWideBudget = 6000000;
+    static constexpr std::size_t kWideRestarts = 4;
     long wevals_ = 0;
     // Phase 2d's work buffers.
     std::vector<double> wcost_, wcorr_, wval_;

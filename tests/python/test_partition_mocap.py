@@ -13,24 +13,25 @@ length at 24 fps (every output frame a drawing, the densest koma), the tsume res
 
 * chooses strictly increasing frames inside the interval, D sums to 1 and equals
   segment_distances of the chosen frames;
-* meets C1 and C2, or reports why not, and only for a documented reason: ``no_freedom``
-  (n = N − 1) or ``not_found`` in a dense placement (fewer than DENSE_FRAMES frames per
-  segment; measured: 1 of the 1753 cases ends not_found — 14 before the final pass's phase
-  2d — 002_08.bvh [1224, 1498] at n = 53, 5.07 frames per segment, described in
-  partition.hpp (Infeasibility); with centripetal Catmull-Rom, the conversion's default
-  curve, 3 cases: 05_02.bvh [95, 219] at n = 22, 23 and the same 002_08 case).
+* meets C1 and C2 — the guarantee, not a rate: the only exception allowed is
+  ``no_freedom`` (n = N − 1, every frame chosen). Measured: none of the 1753 cases ends
+  ``not_found``, for either curve (natural cubic: 14 before the final pass's phase 2d, 1
+  before phase 2e — 002_08.bvh [1224, 1498] at n = 53, 5.07 frames per segment; centripetal
+  Catmull-Rom, the conversion's default curve: 8 before 2d, 3 before 2e — 05_02.bvh
+  [95, 219] at n = 22, 23 and the same 002_08 case; see partition.hpp, Infeasibility).
 
 How far the final pass moved points (issue 4; ``final_shift`` = Σ_i |L_i − L_i(greedy)| in
-frames, over the 1753 cases): 569 cases (32%) needed no move; median 7 frames, 75th
-percentile 47, 90th 122, 99th 497, maximum 1544; per in-between a median of 0.75 frames, 95th
-percentile 11, maximum 45. By bins: 0: 569, 1: 64, 2: 48, 3–4: 85, 5–9: 163, 10–19: 177,
-20–49: 222, 50–99: 200, 100–999: 222, ≥ 1000: 3. The large moves are the 540 cases whose
-placement came from a constructive phase (``fallback``: placed anew, not nudged): median 83
-frames, maximum 1544 (dataset-2_walk_normal_001.bvh [0, 381], n = 48), per in-between
-median 4.3, maximum 45 (002_08.bvh [1224, 1498], n = 10). The 1213 cases that the descent
-alone repaired moved a median of 1 frame (90th percentile 20, maximum 85; per in-between
-median 0.14, maximum 5.7). Phase 2d changed only the 14 cases it ran on; the 13 it solved
-moved 0–505 frames in all (median 88, at most 11 per in-between).
+frames, over the 1753 natural-cubic cases): 569 cases (32%) needed no move; median 7
+frames, 75th percentile 47, 90th 122, 99th 481, maximum 1544; per in-between a median of 0.75
+frames, 95th percentile 11, maximum 45. By bins: 0: 569, 1: 64, 2: 48, 3–4: 85, 5–9: 163,
+10–19: 177, 20–49: 223, 50–99: 200, 100–999: 221, ≥ 1000: 3. The large moves are the 540
+cases whose placement came from a constructive phase (``fallback``: placed anew, not
+nudged): median 83 frames, maximum 1544 (dataset-2_walk_normal_001.bvh [0, 381], n = 48),
+per in-between median 4.25, maximum 45 (002_08.bvh [1224, 1498], n = 10). The 1213 cases
+that the descent alone repaired moved a median of 1 frame (90th percentile 20, maximum 85;
+per in-between median 0.14, maximum 5.7). Phase 2d changed only the 14 cases it ran on; the
+13 it solved moved 0–505 frames in all (median 88, at most 11 per in-between). Phase 2e ran
+on the 14th alone (002_08.bvh n = 53: 47 frames in all, 818 before 2e met it).
 
 Even spacing is within 10% where whole frames allow it (``even_resolution``), and the
 automatic count respects the slots and the DTW threshold.
@@ -55,9 +56,6 @@ pytestmark = pytest.mark.mocap
 
 FPS = 120.0
 FPS_OUT = 24
-#: Below this many frames per segment (about one 24 fps koma-1 drawing per 1.6 output
-#: frames), the final pass may report ``not_found``; at or above it, never.
-DENSE_FRAMES = 8.0
 
 
 def _project(P3: np.ndarray, roles, H: float, first: int) -> np.ndarray:
@@ -149,11 +147,9 @@ def test_tsume_conditions_on_every_interval_and_count(mocap_clip: Path, curve: s
             if r.c1 and r.c2:
                 assert r.infeasible == "none", where
                 continue
-            if r.infeasible == "no_freedom":
-                assert n == N - 1, where
-            else:
-                assert r.infeasible == "not_found", where
-                assert N / (n + 1) < DENSE_FRAMES, f"{where}: C1/C2 not met at {N / (n + 1):.1f} frames per segment"
+            # The guarantee: C1/C2 may fail only when every frame is chosen (nothing can move).
+            assert r.infeasible == "no_freedom" and n == N - 1, (
+                f"{where}: C1/C2 not met ({r.infeasible}) at {N / (n + 1):.1f} frames per segment")
     assert cases > 0
 
 

@@ -156,22 +156,20 @@ double rebuild_error(const Positions2D& interval, const std::vector<int>& frames
 
 /// Why conditions C1/C2 (tsume) could not be met.
 ///
-/// NotFound on the shared clips (mocap test, default settings: natural cubic): 1 of the 1753
-/// (interval, n) cases — 35 before phases 2b/2c of the final pass, 14 before phase 2d (an
-/// exact program on a four-knot model of D, partition.cpp). It is 002_08.bvh [1224, 1498] at
-/// n = 53, the interval's maximum (5.07 frames per segment; koma 1 at 24 fps from 120 fps): a
+/// NotFound on the shared clips (mocap test, both curves): none of the 1753 (interval, n)
+/// cases per curve. With the natural cubic (default settings) 35 ended NotFound before phases
+/// 2b/2c of the final pass, 14 before phase 2d (an exact program on a four-knot model of D,
+/// partition.cpp) and 1 before phase 2e (2d with windows of ±4 … ±6 frames and, for the
+/// natural spline, far knots that follow their neighbours): 002_08.bvh [1224, 1498] at
+/// n = 53, the interval's maximum (5.07 frames per segment; koma 1 at 24 fps from 120 fps), a
 /// 60 fps capture resampled, so frame steps come in pairs of equal length, with a nearly flat
-/// speed over 200 frames and two nearly still end frames whose spline overshoots. At that
-/// count both ends are packed with one-frame segments whose D the motion fixes; the best
-/// placement found leaves four pairs reversed, by 0.01%, 0.1%, 2.2% and 3.6% (the last two
-/// near the end key: frames 243–254 and 267–269). It is not proven infeasible: phase 2d is
-/// exact only on its model and only within ±3 frames of the placements it starts from. (An
-/// annealing on D itself, 90 s and about 3e5 placements per count from an earlier version's
-/// best, found none for n = 50–53, including the three that phase 2d now meets: a weak test.)
-/// The other 13 — 05_02.bvh [95, 219] n = 19–23 (the motion speeds up into the end key) and
-/// 002_08.bvh n = 45–52 — are now met. Under Catmull-Rom (the conversion's default) the same
-/// clips give 3 NotFound (05_02.bvh n = 22, 23 and 002_08.bvh n = 53), 8 before phase 2d.
-/// Reported, never hidden.
+/// speed over 200 frames and two nearly still end frames whose spline overshoots; 2d's best
+/// placement left four pairs reversed (by 0.01%, 0.1%, 2.2% and 3.6%), 2e meets C1/C2 there
+/// in about 0.8 s. Under Catmull-Rom (the conversion's default) 8 before phase 2d, 3 before
+/// phase 2e (05_02.bvh [95, 219] n = 22, 23, where the motion speeds up into the end key, and
+/// 002_08.bvh n = 53), met by 2e in 0.1–0.4 s each. NotFound is not a proof of infeasibility
+/// (the final pass is a search; 2d and 2e are exact only on their model and within their
+/// windows); it remains the verdict when the search fails, reported, never hidden.
 enum class Infeasibility {
     None,        ///< They hold.
     NoFreedom,   ///< n = N − 1: every frame is chosen, so the D are fixed by the motion.
