@@ -21,17 +21,18 @@ length at 24 fps (every output frame a drawing, the densest koma), the tsume res
   [95, 219] at n = 22, 23 and the same 002_08 case; see partition.hpp, Infeasibility).
 
 How far the final pass moved points (issue 4; ``final_shift`` = Σ_i |L_i − L_i(greedy)| in
-frames, over the 1753 natural-cubic cases): 569 cases (32%) needed no move; median 7
-frames, 75th percentile 47, 90th 122, 99th 481, maximum 1544; per in-between a median of 0.75
-frames, 95th percentile 11, maximum 45. By bins: 0: 569, 1: 64, 2: 48, 3–4: 85, 5–9: 163,
-10–19: 177, 20–49: 223, 50–99: 200, 100–999: 221, ≥ 1000: 3. The large moves are the 540
-cases whose placement came from a constructive phase (``fallback``: placed anew, not
-nudged): median 83 frames, maximum 1544 (dataset-2_walk_normal_001.bvh [0, 381], n = 48),
-per in-between median 4.25, maximum 45 (002_08.bvh [1224, 1498], n = 10). The 1213 cases
-that the descent alone repaired moved a median of 1 frame (90th percentile 20, maximum 85;
-per in-between median 0.14, maximum 5.7). Phase 2d changed only the 14 cases it ran on; the
-13 it solved moved 0–505 frames in all (median 88, at most 11 per in-between). Phase 2e ran
-on the 14th alone (002_08.bvh n = 53: 47 frames in all, 818 before 2e met it).
+frames, over the 1753 natural-cubic cases): 526 cases (30%) needed no move; median 9
+frames, 75th percentile 49, 90th 122, 99th 473, maximum 1549; per in-between a median of
+0.86 frames, 95th percentile 11, maximum 46. By bins: 0: 526, 1: 56, 2: 59, 3–4: 77, 5–9:
+169, 10–19: 185, 20–49: 243, 50–99: 207, 100–999: 228, ≥ 1000: 3. The large moves are the
+577 cases whose placement came from a constructive phase (``fallback``: placed anew, not
+nudged): median 78 frames, maximum 1549 (dataset-2_walk_normal_001.bvh [0, 381], n = 48),
+per in-between median 4.4, maximum 46 (002_08.bvh [1224, 1498], n = 11). The 1176 cases
+that the descent alone repaired moved a median of 2 frames (90th percentile 20, maximum 85;
+per in-between median 0.2, maximum 5.7). 002_08.bvh n = 53, which only phase 2e meets,
+moved 47 frames in all. (Measured after the re-placement of Eq. (2) stopped trying frames
+that score below a point's own, which left more to the final pass: before it, 569 cases
+needed no move and 540 a constructive phase.)
 
 Even spacing is within 10% where whole frames allow it (``even_resolution``), and the
 automatic count respects the slots and the DTW threshold.
