@@ -96,9 +96,18 @@ namespace {
 void check_finite(const Positions2D& p, const char* what) {
     // x − x is 0 for a finite x and NaN otherwise: one branch-free pass, then the search
     // for the culprit only when there is one.
-    double probe = 0.0;
-    for (const Vec2& v : p.data) probe += (v.x - v.x) + (v.y - v.y);
-    if (probe == 0.0) return;
+    // Four sums, so that the additions do not wait on each other.
+    double probe[4] = {0.0, 0.0, 0.0, 0.0};
+    const std::size_t count = p.data.size();
+    for (std::size_t i = 0; i + 1 < count; i += 2) {
+        const Vec2 &u = p.data[i], &v = p.data[i + 1];
+        probe[0] += u.x - u.x;
+        probe[1] += u.y - u.y;
+        probe[2] += v.x - v.x;
+        probe[3] += v.y - v.y;
+    }
+    if (count % 2 == 1) probe[0] += (p.data[count - 1].x - p.data[count - 1].x) + (p.data[count - 1].y - p.data[count - 1].y);
+    if (probe[0] + probe[1] + probe[2] + probe[3] == 0.0) return;
     for (int f = 0; f < p.num_frames; ++f)
         for (int j = 0; j < p.num_joints; ++j) {
             const Vec2& v = p.at(f, j);
@@ -200,12 +209,20 @@ std::vector<double> interval_speed(const Positions2D& interval) {
     return speed_distribution(interval, 1.0);
 }
 
-int fastest_frame(const Positions2D& interval) {
-    const std::vector<double> s = interval_speed(interval);
+namespace {
+// k_h of a checked interval (the search's callers have checked it already).
+int fastest_of_checked(const Positions2D& interval) {
+    const std::vector<double> s = speed_distribution(interval, 1.0);
     int best = 1;
     for (int k = 2; k < static_cast<int>(s.size()); ++k)
         if (s[k] > s[best]) best = k;
     return best;
+}
+}  // namespace
+
+int fastest_frame(const Positions2D& interval) {
+    check_interval(interval);
+    return fastest_of_checked(interval);
 }
 
 namespace {
@@ -1516,7 +1533,7 @@ void check_frames(const std::vector<int>& L, int N) {
 
 int checked_fastest(const Positions2D& interval, int fastest) {
     const int N = interval.num_frames - 1;
-    if (fastest < 0) return fastest_frame(interval);
+    if (fastest < 0) return fastest_of_checked(interval);  // its callers checked the interval
     require_range("fastest", fastest, 0, N);
     return std::max(fastest, 1);  // frame 0's speed is frame 1's (d(0) := d(1))
 }
@@ -1611,36 +1628,51 @@ private:
 
     // n = 1 (Algorithm 2 lines 3–6): candidate at k_h, d_p, d_q, then "move the candidate in
     // the direction that swaps their order, to the frame whose ratio of the two new distances
-    // is closest to 1/d_p : 1/d_q" (§5.2): the candidate walks into the longer segment, frame
-    // by frame, until the shares have crossed the target (or a key is next), and the frame of
-    // least error on that walk is chosen (ties: the nearer to k_h). The error is measured on
-    // shares: |d'_0/(d'_0 + d'_1) − d_q/(d_p + d_q)| (decision: bounded, and the same for
-    // either orientation of the ratio). Walking only as far as the crossing (instead of
-    // scanning every frame, as an earlier version did) is the paper's wording, and it gives
-    // the same frame wherever the share grows with the candidate's frame.
+    // is closest to 1/d_p : 1/d_q" (§5.2): the candidate moves into the longer segment, to
+    // where the shares cross the target; of the two frames around the crossing the one of
+    // least error is chosen (ties: the nearer to k_h), or the last frame before the key when
+    // the shares never cross. The error is measured on shares: |d'_0/(d'_0 + d'_1) −
+    // d_q/(d_p + d_q)| (decision: bounded, and the same for either orientation of the ratio).
+    // The crossing is found by bisection, as the share of segment 0 grows with the
+    // candidate's frame (log₂ N evaluations; an earlier version scanned every frame, which
+    // gives the same frame wherever the share is monotone, and a walk from k_h took ~N/2).
     void first_point() {
         L_ = {0, std::clamp(kh_, 1, N_ - 1), N_};
         eval(L_);
         const double total = D_[0] + D_[1];
         const double target = total > 0.0 ? D_[1] / total : 0.5;
         const double share0 = total > 0.0 ? D_[0] / total : 0.5;
-        int best = L_[1];
-        double best_err = std::abs(share0 - target);
         if (share0 == target) return;
         const int dir = share0 < target ? +1 : -1;  // segment 0 must grow: move right
         std::vector<int> trial = L_;
-        for (int k = L_[1] + dir; k >= 1 && k <= N_ - 1; k += dir) {  // at most N − 2 steps
+        auto error_at = [&](int k, double* signed_gap) {
             trial[1] = k;
             eval(trial);
-            const double share = D_[0] / (D_[0] + D_[1]);
-            const double err = std::abs(share - target);
-            if (err < best_err - 1e-15) {
-                best_err = err;
-                best = k;
-            }
-            if ((share - target) * dir >= 0.0) break;  // crossed
+            const double gap = D_[0] / (D_[0] + D_[1]) - target;
+            *signed_gap = gap * dir;  // < 0 before the crossing
+            return std::abs(gap);
+        };
+        // Invariant: the gap at `before` is below 0 (not crossed), at `after` at least 0.
+        int before = L_[1], after = dir > 0 ? N_ - 1 : 1;
+        double gap = 0.0, err_before = std::abs(share0 - target);
+        if (after == before) return;
+        double err_after = error_at(after, &gap);
+        if (gap < 0.0) {  // never crosses: the frame next to the key, if it errs less
+            if (err_after < err_before - 1e-15) L_[1] = after;
+            return;
         }
-        L_[1] = best;
+        while (std::abs(after - before) > 1) {  // at most log2(N) + 1 halvings
+            const int mid = before + (after - before) / 2;
+            const double e = error_at(mid, &gap);
+            if (gap < 0.0) {
+                before = mid;
+                err_before = e;
+            } else {
+                after = mid;
+                err_after = e;
+            }
+        }
+        L_[1] = err_after < err_before - 1e-15 ? after : before;
     }
 
     // n >= 2 (Algorithm 2 lines 8–24), on the previous result L_ (which meets C1/C2).

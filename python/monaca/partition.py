@@ -110,8 +110,8 @@ class InbetweenSettings:
 
     def to_core(self) -> "_core.InbetweenSettings":
         core = _core.InbetweenSettings()
-        for f in fields(self):
-            setattr(core, f.name, getattr(self, f.name))
+        for name in _SETTINGS_FIELDS:
+            setattr(core, name, getattr(self, name))
         core.validate()
         return core
 
@@ -171,7 +171,13 @@ class InbetweenResult:
 
     @classmethod
     def _from_core(cls, r) -> "InbetweenResult":
-        return cls(**{f.name: getattr(r, f.name) for f in fields(cls)})
+        return cls(**{name: getattr(r, name) for name in _RESULT_FIELDS})
+
+
+# Field names once (dataclasses.fields costs microseconds a call, and the conversions run
+# once per key interval).
+_SETTINGS_FIELDS = tuple(f.name for f in fields(InbetweenSettings))
+_RESULT_FIELDS = tuple(f.name for f in fields(InbetweenResult))
 
 
 def _positions(a, what: str) -> np.ndarray:

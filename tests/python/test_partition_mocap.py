@@ -21,10 +21,10 @@ length at 24 fps (every output frame a drawing, the densest koma), the tsume res
   [95, 219] at n = 22, 23 and the same 002_08 case; see partition.hpp, Infeasibility).
 
 How far the final pass moved points (issue 4; ``final_shift`` = Σ_i |L_i − L_i(greedy)| in
-frames, over the 1753 natural-cubic cases): 526 cases (30%) needed no move; median 9
+frames, over the 1753 natural-cubic cases): 529 cases (30%) needed no move; median 9
 frames, 75th percentile 49, 90th 122, 99th 473, maximum 1549; per in-between a median of
-0.86 frames, 95th percentile 11, maximum 46. By bins: 0: 526, 1: 56, 2: 59, 3–4: 77, 5–9:
-169, 10–19: 185, 20–49: 243, 50–99: 207, 100–999: 228, ≥ 1000: 3. The large moves are the
+0.86 frames, 95th percentile 11, maximum 46. By bins: 0: 529, 1: 57, 2: 55, 3–4: 76, 5–9:
+170, 10–19: 185, 20–49: 243, 50–99: 207, 100–999: 228, ≥ 1000: 3. The large moves are the
 577 cases whose placement came from a constructive phase (``fallback``: placed anew, not
 nudged): median 78 frames, maximum 1549 (dataset-2_walk_normal_001.bvh [0, 381], n = 48),
 per in-between median 4.4, maximum 46 (002_08.bvh [1224, 1498], n = 11). The 1176 cases
