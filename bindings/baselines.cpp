@@ -27,9 +27,10 @@ std::pair<CArray, PoseView> poses_from_numpy(const py::handle& obj, const char* 
     return {std::move(arr), view};
 }
 
-RobertsOptions roberts_options(const std::string& error, double time_scale) {
+RobertsOptions roberts_options(const std::string& error, double time_scale, const std::string& table = "gram") {
     RobertsOptions o;
     o.error = roberts_error_from_string(error, "error");
+    o.table = roberts_table_from_string(table, "table");
     o.time_scale = time_scale;
     return o;
 }
@@ -102,9 +103,9 @@ void bind_baselines(py::module_& m) {
     }, py::arg("points"), py::arg("first"), py::arg("last"), py::arg("error") = "max",
        py::arg("time_scale") = 1.0);
     m.def("roberts_inbetweens", [](const py::object& points, int first, int last, int count,
-                                   const std::string& error, double time_scale) {
+                                   const std::string& error, double time_scale, const std::string& table) {
         const auto [arr, view] = poses_from_numpy(points, "points");
-        const RobertsOptions o = roberts_options(error, time_scale);
+        const RobertsOptions o = roberts_options(error, time_scale, table);
         BaselineSelection s;
         {
             py::gil_scoped_release release;
@@ -112,7 +113,7 @@ void bind_baselines(py::module_& m) {
         }
         return selection_to_python(s);
     }, py::arg("points"), py::arg("first"), py::arg("last"), py::arg("count"),
-       py::arg("error") = "max", py::arg("time_scale") = 1.0,
+       py::arg("error") = "max", py::arg("time_scale") = 1.0, py::arg("table") = "gram",
        "-> (frames incl. both ends, selection error)");
     m.def("roberts_keyframes", [](const py::object& points, int num_keyframes,
                                   const std::string& error, double time_scale) {

@@ -342,22 +342,39 @@ RobertsError roberts_error_from_string(const std::string& name, const char* para
     throw SettingsError(parameter, "unknown error '" + name + "' (expected 'max' or 'sse')");
 }
 
+const char* to_string(RobertsTable table) {
+    switch (table) {
+        case RobertsTable::Gram: return "gram";
+        case RobertsTable::Direct: return "direct";
+    }
+    return "?";
+}
+
+RobertsTable roberts_table_from_string(const std::string& name, const char* parameter) {
+    if (name == "gram") return RobertsTable::Gram;
+    if (name == "direct") return RobertsTable::Direct;
+    throw SettingsError(parameter, "unknown table '" + name + "' (expected 'gram' or 'direct')");
+}
+
 void RobertsOptions::validate() const {
     switch (error) {
         case RobertsError::MaxLineDistance:
         case RobertsError::SumSquaredLineDistance: break;
         default: throw SettingsError("roberts.error", "unknown error");
     }
+    switch (table) {
+        case RobertsTable::Gram:
+        case RobertsTable::Direct: break;
+        default: throw SettingsError("roberts.table", "unknown table");
+    }
     require_range("roberts.time_scale", time_scale, 1e-6, 1e6);
 }
 
-double roberts_segment_error(const PoseView& points, int i, int j, const RobertsOptions& options) {
-    options.validate();
-    check_view(points, "points");
-    check_frame(points, i, "i");
-    check_frame(points, j, "j");
-    if (j <= i)
-        throw SettingsError("j", "must be greater than i (" + str(i) + "), got " + str(j));
+namespace {
+
+// err(i, j) point by point, as the released code's error table computes each entry
+// (kernel.cl / error_table_library.py); the caller has checked i < j and the options.
+double direct_error(const PoseView& points, int i, int j, const RobertsOptions& options) {
     const int D = points.frame_size();
     const double* a = points.frame(i);
     const double* b = points.frame(j);
@@ -385,6 +402,18 @@ double roberts_segment_error(const PoseView& points, int i, int j, const Roberts
             acc = std::max(acc, d2);
     }
     return sse ? acc : std::sqrt(acc);
+}
+
+}  // namespace
+
+double roberts_segment_error(const PoseView& points, int i, int j, const RobertsOptions& options) {
+    options.validate();
+    check_view(points, "points");
+    check_frame(points, i, "i");
+    check_frame(points, j, "j");
+    if (j <= i)
+        throw SettingsError("j", "must be greater than i (" + str(i) + "), got " + str(j));
+    return direct_error(points, i, j, options);
 }
 
 double roberts_selection_error(const PoseView& points, const std::vector<int>& frames,
@@ -437,10 +466,18 @@ BaselineSelection roberts_inbetweens(const PoseView& points, int first, int last
     check_finite(points, first, last, "points");
 
     const Band band{last - first, count + 1, last - first - count};
-    // A segment (k, e) of the programme spans at most W frame steps (the others need one
-    // step each), so only those pairs of the error table are computed.
-    const std::vector<double> table = error_table_mixed(points, first, last, options, band.W);
     const std::size_t Ls = static_cast<std::size_t>(band.N) + 1;
+    std::vector<double> table;
+    if (options.table == RobertsTable::Direct) {
+        // The released code's table: every pair of the window, each entry point by point.
+        table.assign(Ls * Ls, 0.0);
+        for (int e = 1; e <= band.N; ++e)
+            for (int k = 0; k < e; ++k) table[e * Ls + k] = direct_error(points, first + k, first + e, options);
+    } else {
+        // A segment (k, e) of the programme spans at most W frame steps (the others need one
+        // step each), so only those pairs of the error table are computed.
+        table = error_table_mixed(points, first, last, options, band.W);
+    }
     const auto err_row = [&](int e) { return table.data() + static_cast<std::size_t>(e) * Ls; };
     const bool sse = options.error == RobertsError::SumSquaredLineDistance;
 

@@ -152,7 +152,7 @@ def roberts_error_table(points, first: int, last: int, *, error: str = "max",
 
 
 def roberts_inbetweens(points, first: int, last: int, count: int, *, error: str = "max",
-                       time_scale: float = 1.0) -> Selection:
+                       time_scale: float = 1.0, table: str = "gram") -> Selection:
     """Roberts et al. on one key interval: the ``count`` in-betweens of ``[first, last]``
     (keys fixed) minimizing the selection error — what the pipeline uses.
 
@@ -163,13 +163,17 @@ def roberts_inbetweens(points, first: int, last: int, count: int, *, error: str 
         error: ``"max"`` (minimax of the point-to-line distance, the released code) or
             ``"sse"`` (total squared distance).
         time_scale: weight of the frame coordinate, range [1e-6, 1e6] (1 = their code).
+        table: ``"gram"`` (only the spans the programme can use, each distance in O(1) from a
+            Gram matrix; the default) or ``"direct"`` (every pair of the window, point by
+            point, as the released code's error table: O(L³·J·dim), the cost the paper
+            times). Both give the same selection.
 
     Raises:
         SettingsError: bad range, count or option, or more than :data:`ROBERTS_MAX_FRAMES`.
         InputError: a non-finite value inside ``[first, last]``.
     """
     frames, objective = _core.roberts_inbetweens(_poses(points), int(first), int(last),
-                                                 int(count), error, float(time_scale))
+                                                 int(count), error, float(time_scale), table)
     return Selection(frames, float(objective))
 
 

@@ -287,6 +287,38 @@ TEST_CASE("Roberts' minimax and SSE programmes find the brute-force minimum") {
     CHECK(unique > checked / 4);
 }
 
+TEST_CASE("Roberts with the released code's direct table selects what the Gram table selects") {
+    // The two tables differ by rounding only (about 1e-16 of Σ|x − mean|² in the squared
+    // distances), so the selections agree wherever the optimum is unique by a margin, and
+    // the objectives (evaluated directly) agree always.
+    std::mt19937 rng(7);
+    int compared = 0;
+    for (RobertsError kind : {RobertsError::MaxLineDistance, RobertsError::SumSquaredLineDistance}) {
+        RobertsOptions gram, direct;
+        gram.error = direct.error = kind;
+        direct.table = RobertsTable::Direct;
+        for (int trial = 0; trial < 30; ++trial) {
+            const int L = 6 + 7 * trial % 60;
+            const Array a = random_motion(rng, L + 4, 5, 3, 100.0 * (trial % 4));
+            for (int n : {0, 1, 3, L / 4}) {
+                if (n > L - 2) continue;
+                const BaselineSelection g = roberts_inbetweens(a.view(), 2, L + 1, n, gram);
+                const BaselineSelection d = roberts_inbetweens(a.view(), 2, L + 1, n, direct);
+                CAPTURE(trial);
+                CAPTURE(n);
+                CHECK(std::abs(g.objective - d.objective) <= 1e-9 * (1.0 + g.objective));
+                if (g.frames == d.frames) ++compared;
+            }
+        }
+    }
+    CHECK(compared > 200);  // of 240: ties aside, the same frames
+    RobertsOptions bad;
+    bad.table = static_cast<RobertsTable>(7);
+    CHECK_THROWS_AS(bad.validate(), SettingsError);
+    CHECK(roberts_table_from_string("direct") == RobertsTable::Direct);
+    CHECK_THROWS_AS(roberts_table_from_string("fast"), SettingsError);
+}
+
 TEST_CASE("Roberts on a whole clip: corners of a piecewise-linear motion, zero error") {
     // Every joint moves linearly with corners at frames 10 and 25 of a 40-frame clip: with 4
     // keyframes the chords through {0, 10, 25, 39} reproduce every point exactly.

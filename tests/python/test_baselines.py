@@ -259,10 +259,16 @@ def test_roberts_matches_the_python_reference_on_real_data(mocap_clip):
         # (with '<=' instead of '<', 6 of the 11 shared clips pick other frames).
         mine = ref_selection_error(T, got.frames.tolist())
         assert 0.0 < mine - ref_error <= 1e-9 * ref_error, (got.frames.tolist(), ref_frames)
-    # The per-interval call on the clip (absolute frames) picks the same frames.
+    # The per-interval call on the clip (absolute frames) picks the same frames, and so does
+    # the released code's way of building the table (every pair, point by point).
     full = m.world_positions()
     inter = bl.roberts_inbetweens(full, s, s + P.shape[0] - 1, k - 2)
     assert (inter.frames - s).tolist() == got.frames.tolist()
+    direct = bl.roberts_inbetweens(full, s, s + P.shape[0] - 1, k - 2, table="direct")
+    assert direct.objective == pytest.approx(inter.objective, rel=1e-12)
+    if direct.frames.tolist() != inter.frames.tolist():
+        # As above: only a float-level near-tie between different table entries.
+        assert abs(ref_selection_error(T, (direct.frames - s).tolist()) - ref_error) <= 1e-9 * ref_error
 
 
 def test_roberts_error_table_matches_the_reference_on_real_data(mocap_clip):
@@ -322,6 +328,7 @@ def test_errors_name_the_parameter():
         (lambda: bl.roberts_keyframes(P, 1), "num_keyframes"),
         (lambda: bl.roberts_keyframes(P, 3, error="mean"), "error"),
         (lambda: bl.roberts_keyframes(P, 3, time_scale=0.0), "roberts.time_scale"),
+        (lambda: bl.roberts_inbetweens(P, 0, 10, 1, table="fast"), "table"),
         (lambda: bl.roberts_inbetweens(np.zeros((30, 6)), 0, 10, 1), "points"),
         (lambda: bl.roberts_selection_error(P, [0, 4, 4]), "frames"),
     ]

@@ -137,13 +137,31 @@ const char* to_string(RobertsError error);
 RobertsError roberts_error_from_string(const std::string& name,
                                        const char* parameter = "roberts.error");
 
+/// How the Roberts baseline builds its error table (the selection is the same either way;
+/// tests compare them).
+enum class RobertsTable {
+    /// Only the spans the programme can use, every point-to-line distance in O(1) from a Gram
+    /// matrix (roberts_error_table): O(L²·J·dim + L³). The default, what the pipeline runs.
+    Gram,
+    /// As the released code (ErrorTable.cpp, kernel.cl; error_table_library.py): err(i, j)
+    /// for every pair of the window, each point by point (roberts_segment_error):
+    /// O(L³·J·dim), the cost the paper's §7 times ("2 ポーズ間の近似コストを全フレーム数 L に
+    /// 対して算出するため O(L³)"). For comparing run times with the method as published.
+    Direct,
+};
+/// "gram", "direct".
+const char* to_string(RobertsTable table);
+/// The inverse of to_string; throws SettingsError naming `parameter` for an unknown name.
+RobertsTable roberts_table_from_string(const std::string& name, const char* parameter = "roberts.table");
+
 struct RobertsOptions {
     RobertsError error = RobertsError::MaxLineDistance;
+    RobertsTable table = RobertsTable::Gram;
     /// The frame coordinate of a point is time_scale · frame. 1 = the released code: the
     /// raw frame number, added to positions in the file's units (so how much time counts
     /// depends on the unit and the frame rate, as in their code). Range [1e-6, 1e6].
     double time_scale = 1.0;
-    /// Throws SettingsError naming "roberts.time_scale" or "roberts.error".
+    /// Throws SettingsError naming "roberts.time_scale", "roberts.error" or "roberts.table".
     void validate() const;
 };
 
@@ -175,7 +193,8 @@ std::vector<double> roberts_error_table(const PoseView& points, int first, int l
                                         const RobertsOptions& options = {});
 
 /// The `count` in-betweens of [first, last] minimizing the selection error (see above) with
-/// both ends fixed: what the pipeline uses per key interval. O(L²·J·dim + L³ + count·L²).
+/// both ends fixed: what the pipeline uses per key interval. O(L²·J·dim + L³ + count·L²)
+/// (options.table Gram; Direct: O(L³·J·dim + count·L²)).
 /// `objective` is roberts_selection_error of the result (direct evaluation).
 /// Throws SettingsError ("first", "last", "count", "points") for a bad range or count
 /// (count ≤ last − first − 1), an empty array or more than kRobertsMaxFrames frames, and for
