@@ -1808,9 +1808,11 @@ private:
             // own frame. When none qualifies, the point stays — if its own frame qualifies —
             // or walks one frame at a time toward the side where the local order breaks less,
             // to the first qualifying frame or while the breach falls (so the final pass has
-            // less to do). (An earlier version tried every frame of the gap, which often none
-            // qualifies for: most of Algorithm 2's time for no better result after the final
-            // pass.) At most b − a evaluations each way.
+            // less to do). (An earlier version tried every frame of the gap and, when none
+            // qualified — often — took the least breaching one: most of Algorithm 2's time on
+            // the paper's case; the final pass restores C1/C2 either way, with a constructive
+            // phase in 577 instead of 540 of the 1753 mocap cases.) At most b − a evaluations
+            // each way.
             auto qualifies = [&](int k, double* bad) {
                 L_[i] = k;
                 eval(L_);

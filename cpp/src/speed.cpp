@@ -75,28 +75,26 @@ namespace {
 // split of ln 2 (n·ln2_hi is exact), e^r by its Taylor series to r¹² (the next term is below
 // 2e-16 relative), and 2^n from the exponent bits. x is clamped to ±708 (the range of 2^n
 // here; a z-score among J joints is at most √(J − 1) anyway).
+// 1/12!, 1/11!, …, 1/1!, 1/0!: e^r's Taylor coefficients, highest first (Horner).
+constexpr double kExpTaylor[13] = {1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0, 1.0 / 362880.0,
+                                   1.0 / 40320.0,     1.0 / 5040.0,      1.0 / 720.0,     1.0 / 120.0,
+                                   1.0 / 24.0,        1.0 / 6.0,         0.5,             1.0,
+                                   1.0};
+constexpr double kExpShift = 6755399441055744.0;  // 1.5·2^52: adding it rounds to an integer
+constexpr std::int64_t kExpShiftBits = 0x4338000000000000LL;
+constexpr double kLog2e = 1.4426950408889634, kLn2Hi = 6.93147180369123816490e-01,
+                 kLn2Lo = 1.90821492927058770002e-10;
+
 inline double exp_bounded(double x) {
     x = std::min(std::max(x, -708.0), 708.0);
-    constexpr double kShift = 6755399441055744.0;  // 1.5·2^52: adding it rounds to an integer
-    const double t = x * 1.4426950408889634 + kShift;
-    const double n = t - kShift;
-    const double r = (x - n * 6.93147180369123816490e-01) - n * 1.90821492927058770002e-10;
-    double p = 1.0 / 479001600.0;  // 1/12!
-    p = p * r + 1.0 / 39916800.0;
-    p = p * r + 1.0 / 3628800.0;
-    p = p * r + 1.0 / 362880.0;
-    p = p * r + 1.0 / 40320.0;
-    p = p * r + 1.0 / 5040.0;
-    p = p * r + 1.0 / 720.0;
-    p = p * r + 1.0 / 120.0;
-    p = p * r + 1.0 / 24.0;
-    p = p * r + 1.0 / 6.0;
-    p = p * r + 0.5;
-    p = p * r + 1.0;
-    p = p * r + 1.0;
+    const double t = x * kLog2e + kExpShift;
+    const double n = t - kExpShift;
+    const double r = (x - n * kLn2Hi) - n * kLn2Lo;
+    double p = kExpTaylor[0];
+    for (int k = 1; k < 13; ++k) p = p * r + kExpTaylor[k];
     std::int64_t bits;
     std::memcpy(&bits, &t, sizeof bits);
-    const std::int64_t e = (bits - 0x4338000000000000LL + 1023) << 52;  // n + 1023 in [1, 2045]
+    const std::int64_t e = (bits - kExpShiftBits + 1023) << 52;  // 2^n: n + 1023 is a valid exponent
     double scale;
     std::memcpy(&scale, &e, sizeof scale);
     return p * scale;
@@ -104,24 +102,19 @@ inline double exp_bounded(double x) {
 
 #if defined(__SSE2__) || defined(_M_X64)
 // 1 / (1 + e^((mean − d)·scale)) for two d at once: exp_bounded's operations lane by lane
-// (SSE2 has every one of them), so the values are the scalar loop's to the bit.
+// (SSE2 has every one of them), so the values are the scalar loop's (to the bit where the
+// compiler does not fuse multiply-adds, as in the default x86-64 build).
 inline __m128d sigmoid2(__m128d d, double mean, double scale) {
     __m128d x = _mm_mul_pd(_mm_sub_pd(_mm_set1_pd(mean), d), _mm_set1_pd(scale));
     x = _mm_min_pd(_mm_max_pd(x, _mm_set1_pd(-708.0)), _mm_set1_pd(708.0));
-    const __m128d shift = _mm_set1_pd(6755399441055744.0);
-    const __m128d t = _mm_add_pd(_mm_mul_pd(x, _mm_set1_pd(1.4426950408889634)), shift);
+    const __m128d shift = _mm_set1_pd(kExpShift);
+    const __m128d t = _mm_add_pd(_mm_mul_pd(x, _mm_set1_pd(kLog2e)), shift);
     const __m128d n = _mm_sub_pd(t, shift);
-    const __m128d r = _mm_sub_pd(_mm_sub_pd(x, _mm_mul_pd(n, _mm_set1_pd(6.93147180369123816490e-01))),
-                                 _mm_mul_pd(n, _mm_set1_pd(1.90821492927058770002e-10)));
-    static const double c[13] = {1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0, 1.0 / 362880.0,
-                                 1.0 / 40320.0,     1.0 / 5040.0,      1.0 / 720.0,     1.0 / 120.0,
-                                 1.0 / 24.0,        1.0 / 6.0,         0.5,             1.0,
-                                 1.0};
-    __m128d p = _mm_set1_pd(c[0]);
-    for (int k = 1; k < 13; ++k) p = _mm_add_pd(_mm_mul_pd(p, r), _mm_set1_pd(c[k]));
+    const __m128d r = _mm_sub_pd(_mm_sub_pd(x, _mm_mul_pd(n, _mm_set1_pd(kLn2Hi))), _mm_mul_pd(n, _mm_set1_pd(kLn2Lo)));
+    __m128d p = _mm_set1_pd(kExpTaylor[0]);
+    for (int k = 1; k < 13; ++k) p = _mm_add_pd(_mm_mul_pd(p, r), _mm_set1_pd(kExpTaylor[k]));
     const __m128i e = _mm_slli_epi64(
-        _mm_add_epi64(_mm_sub_epi64(_mm_castpd_si128(t), _mm_set1_epi64x(0x4338000000000000LL)), _mm_set1_epi64x(1023)),
-        52);
+        _mm_add_epi64(_mm_sub_epi64(_mm_castpd_si128(t), _mm_set1_epi64x(kExpShiftBits)), _mm_set1_epi64x(1023)), 52);
     const __m128d ex = _mm_mul_pd(p, _mm_castsi128_pd(e));
     return _mm_div_pd(_mm_set1_pd(1.0), _mm_add_pd(_mm_set1_pd(1.0), ex));
 }
