@@ -28,7 +28,8 @@ Columns:
                to get n, so their convert includes it.
   quality      drawings; DTW stepped / rebuilt (RMS, units of H); Roberts' chord error / H;
                C1∧C2 = share of intervals with in-betweens meeting both spacing conditions on
-               MoNACA's distance D; fast = share of drawings in fast spans (in brackets the
+               MoNACA's distance D, every method over the same intervals: those MoNACA did
+               not make fast (their spacing slows into the omission by design); fast = share of drawings in fast spans (in brackets the
                share of time there). Definitions: monaca/quality.py.
 
 Cases: the paper's (the 369-frame 120 fps jump window, frames 1..369 of
@@ -243,7 +244,8 @@ def run_case(case: Case, log) -> List[Row]:
     F = int(sch.source.num_frames) - int(sch.source.first_frame)
     rows = []
     for method in METHODS:
-        q = quality(results[method]) if method in results else None
+        # Every method's spacing rate over the same intervals: MoNACA's fast ones left out.
+        q = quality(results[method], fast_intervals=[iv.fast for iv in sch.intervals]) if method in results else None
         a = auto if method == "monaca" else nan
         c = conv.get(method, nan)
         rows.append(Row(case.name, F, len(sch.keyposes), n_total, method, ext[method].median, a.median, c.median,

@@ -42,13 +42,18 @@ divided by H. It is 0 when every frame is drawn (or the motion is linear in time
 drawings); the Roberts baseline is optimal for it per interval by construction.
 
 **Spacing conditions C1/C2 rate** (``c1_rate``, ``c2_rate``, ``spacing_rate``): over the
-intervals with at least one in-between, the share whose D per segment satisfies C1 (the
+intervals with at least one in-between that the MoNACA conversion did not make fast, the
+share whose D per segment satisfies C1 (the
 segment containing the fastest step k_h has the largest D), C2 (D does not increase from
 that segment toward either key), and both. D is MoNACA's curve-length distance (Algorithm 1,
 :func:`monaca.partition.segment_distances`: the interval's curve type, the pipeline's joint
 weights W_j) of the keys and in-betweens — obake are left out: they are the omission's
 ghosts inside the maximum segment, not spacing. k_h is the pipeline's fastest frame of the
-interval (the same for every method). NaN when no interval has an in-between.
+interval (the same for every method). Fast intervals are left out (C1/C2 None there): their
+in-betweens decelerate into the omitted span and out of it by design (spec §3.5 (c), the
+tame and tsume around a jump), so D grows from the omission toward a key on purpose, and a
+rate counting them measured the fast-motion technique as a failure of the spacing. NaN when
+no interval is counted.
 
 **Fast spans and the share of drawings in them** (``fast_share``, ``fast_time_share``): a
 source frame is fast when its 3D speed (``analysis["speed"]``, units per second) is at least
@@ -95,10 +100,11 @@ class Quality:
             poses (stepped) and of the curves rebuilt through them.
         dtw_step_per_interval, dtw_curve_per_interval: the same per key interval.
         roberts_error: Roberts' chord error of the drawn frames, divided by H.
-        c1_rate, c2_rate, spacing_rate: share of the intervals with in-betweens whose D
-            satisfies C1, C2, and both (NaN when there is none).
+        c1_rate, c2_rate, spacing_rate: share of the intervals with in-betweens (fast ones
+            left out) whose D satisfies C1, C2, and both (NaN when there is none).
         c1, c2: per interval (``None`` for an interval without in-betweens).
-        spaced_intervals: the intervals with at least one in-between (the rates' base).
+        spaced_intervals: the intervals with at least one in-between, fast ones left out (the
+            rates' base).
         fast_share: share of the drawings whose source frame is in a fast span.
         fast_time_share: share of the usable source frames that are fast.
     """
@@ -210,7 +216,8 @@ def _rate(flags: Sequence[Optional[bool]]) -> float:
 
 
 def quality(result, schedule=None, *, fast_threshold: Optional[float] = None,
-            fast_min_speed: Optional[float] = None) -> Quality:
+            fast_min_speed: Optional[float] = None,
+            fast_intervals: Optional[Sequence[bool]] = None) -> Quality:
     """All measures of a conversion's schedule (or of another ``schedule`` of the same source,
     e.g. one edited by hand, measured against ``result``'s analysis).
 
@@ -220,6 +227,10 @@ def quality(result, schedule=None, *, fast_threshold: Optional[float] = None,
         schedule: a :class:`monaca.Schedule` over the same source and key poses.
         fast_threshold, fast_min_speed: the fast-span rule; default: the schedule's own
             ``fast.threshold`` and ``fast.min_speed`` settings.
+        fast_intervals: one flag per key interval, the intervals the spacing rates leave
+            out; default: the schedule's own fast intervals (none for the baselines, which
+            do not treat fast motion). Pass the MoNACA conversion's flags to rate every
+            method on the same intervals.
     """
     sch = schedule if schedule is not None else result.schedule
     an = result.analysis
@@ -241,6 +252,9 @@ def quality(result, schedule=None, *, fast_threshold: Optional[float] = None,
         ent, mean = joint_weighting(projected[first:], [k - first for k in keys])
         weights = [joint_weights(interval_projection(an, i, iv.start, iv.end), ent, mean) for i, iv in enumerate(ivs)]
     ib = an.get("inbetweens") or []
+    left_out = [bool(iv.fast) for iv in ivs] if fast_intervals is None else [bool(f) for f in fast_intervals]
+    if len(left_out) != K:
+        raise ValueError(f"fast_intervals: {len(left_out)} flags for {K} key intervals")
 
     step, curve_err, lengths = [], [], []
     c1s: List[Optional[bool]] = []
@@ -252,7 +266,7 @@ def quality(result, schedule=None, *, fast_threshold: Optional[float] = None,
         step.append(stepped_error(src, local))
         curve_err.append(rebuild_error(src, local, iv.curve))
         lengths.append(src.shape[0] * J)
-        if iv.inbetweens:
+        if iv.inbetweens and not left_out[i]:
             kh = int(ib[i]["fastest_frame"]) if i < len(ib) else fastest_frame(src)
             w = np.asarray(weights[i], dtype=np.float64)
             c1, c2 = interval_spacing(src, _local(spacing_frames[i], iv.start, iv.end), kh, iv.curve,

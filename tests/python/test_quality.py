@@ -1,5 +1,6 @@
-"""The quality measures of monaca.quality on constructed cases whose answer is known, and on
-conversions of the built-in synthetic clip (no shared captures needed)."""
+"""The quality measures of monaca.quality on constructed cases whose answer is known, on
+conversions of the built-in synthetic clip, and (marker mocap) on the shared jump capture
+05_13, whose fast intervals the spacing rate leaves out."""
 
 from __future__ import annotations
 
@@ -176,6 +177,30 @@ def test_spacing_rate_counts_intervals(conversions):
     flags = [(a and b) for a, b in zip(q.c1, q.c2) if a is not None]
     assert q.spacing_rate == pytest.approx(sum(flags) / len(flags))
     assert q.c1_rate >= q.spacing_rate and q.c2_rate >= q.spacing_rate
+
+
+@pytest.mark.mocap
+def test_spacing_rate_leaves_fast_intervals_out(mocap_dir):
+    """On 05_13 (a jump: four fast intervals) MoNACA meets C1/C2 on every interval it spaces
+    by tsume; a fast one slows into its omitted span by design and is left out, unless the
+    caller asks otherwise; a baseline is rated on the same intervals when given the flags."""
+    m = monaca.read_bvh(str(mocap_dir / "cmu" / "cgspeed_mb" / "05_13.bvh"))
+    r = monaca.convert(m, monaca.Settings())
+    fast = [iv.fast for iv in r.schedule.intervals]
+    assert any(fast)
+    q = Q.quality(r)
+    assert q.spacing_rate == 1.0
+    assert all(q.c1[i] is None for i, f in enumerate(fast) if f)
+    assert q.spaced_intervals == sum(1 for iv in r.schedule.intervals if iv.inbetweens and not iv.fast)
+    everything = Q.quality(r, fast_intervals=[False] * len(fast))
+    assert everything.spaced_intervals == sum(1 for iv in r.schedule.intervals if iv.inbetweens)
+    ds = monaca.convert(m, monaca.Settings(), method="ds")
+    assert not any(iv.fast for iv in ds.schedule.intervals)  # baselines do not treat fast motion
+    qd = Q.quality(ds, fast_intervals=fast)
+    assert all(qd.c1[i] is None for i, f in enumerate(fast) if f)
+    assert qd.spaced_intervals < Q.quality(ds).spaced_intervals
+    with pytest.raises(ValueError, match="fast_intervals"):
+        Q.quality(r, fast_intervals=[False])
 
 
 def test_counts_and_shapes_for_every_method(conversions):
