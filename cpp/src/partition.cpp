@@ -908,18 +908,32 @@ private:
             D.assign(static_cast<std::size_t>(m), 1.0 / m);
             return;
         }
+        // The searches ask about placements of one size at a time (PARTITION(n) and its final
+        // pass), so the table holds entries of the size asked last, in flat arrays (no
+        // allocation per entry), and starts afresh when the size changes. A hit returns what
+        // compute() would: the estimate does not depend on the order of the calls.
+        const std::size_t knots = L.size();
+        if (knots != memo_knots_) {
+            memo_knots_ = knots;
+            memo_kind_.assign(kMemoSlots, -1);
+            memo_hash_.assign(kMemoSlots, 0);
+            memo_frames_.resize(kMemoSlots * knots);
+            memo_distances_.resize(kMemoSlots * (knots - 1));
+        }
         std::uint64_t h = 1469598103934665603ull + static_cast<std::uint64_t>(kind);  // FNV-1a
         for (int f : L) h = (h ^ static_cast<std::uint32_t>(f)) * 1099511628211ull;
-        Memo& slot = memo_[h & (kMemoSlots - 1)];
-        if (slot.hash == h && slot.kind == kind && slot.frames == L) {
-            D = slot.distances;
+        const std::size_t slot = h & (kMemoSlots - 1);
+        int* frames = &memo_frames_[slot * knots];
+        double* distances = &memo_distances_[slot * (knots - 1)];
+        if (memo_kind_[slot] == kind && memo_hash_[slot] == h && std::equal(L.begin(), L.end(), frames)) {
+            D.assign(distances, distances + m);
             return;
         }
         compute(L, D, kind);
-        slot.hash = h;
-        slot.kind = kind;
-        slot.frames = L;
-        slot.distances = D;
+        memo_kind_[slot] = kind;
+        memo_hash_[slot] = h;
+        std::copy(L.begin(), L.end(), frames);
+        std::copy(D.begin(), D.end(), distances);
     }
 
     void compute(const std::vector<int>& L, std::vector<double>& D, Kind kind) {
@@ -1478,15 +1492,12 @@ private:
     std::vector<int> joints_;
     std::vector<double> weight_, path_, eq2_weight_, eq2_lanes_;
     std::vector<Vec2> pos_;
-    // Remembered placements (direct-mapped by hash).
-    struct Memo {
-        std::uint64_t hash = 0;
-        Kind kind = kExact;
-        std::vector<int> frames;
-        std::vector<double> distances;
-    };
+    // Remembered placements of one size (direct-mapped by hash; see lookup()).
     static constexpr std::size_t kMemoSlots = 512;
-    std::vector<Memo> memo_ = std::vector<Memo>(kMemoSlots);
+    std::size_t memo_knots_ = 0;
+    std::vector<int> memo_kind_, memo_frames_;
+    std::vector<std::uint64_t> memo_hash_;
+    std::vector<double> memo_distances_;
     // Work buffers (reused: no allocation in the inner loops once sized).
     std::vector<Cubic> cubic_;
     std::vector<double> len_, cprime_, denom_, lower_, du_;
