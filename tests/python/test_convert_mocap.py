@@ -3,7 +3,8 @@
 Schedule invariants of spec §6, for koma 2 and 3: drawings tile the output timeline; every
 non-obake drawing starts on its interval's koma grid; key poses sit at their mapped frames;
 the output length is the source duration at 24 fps within two koma; the written BVH has that
-many frames at 1/24 s, and each frame's pose is its drawing's pose.
+many frames at 1/24 s, and each frame's pose is its drawing's pose. And issue 4's spacing
+guarantee on the conversions themselves, at koma 1 and 3.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import numpy as np
 import pytest
 
 import monaca
+from monaca.quality import quality
 
 
 @lru_cache(maxsize=None)
@@ -132,3 +134,25 @@ def test_schedule_file_round_trips(tmp_path: Path) -> None:
     back = monaca.read_schedule(path)
     assert back == result.schedule
     assert back.to_json() == path.read_text()
+
+
+@pytest.mark.parametrize("koma", [1, 3])
+def test_inbetweens_meet_the_spacing_conditions(mocap_clip: Path, koma: int) -> None:
+    """Issue 4's guarantee on the conversions themselves (every joint, the pipeline's cameras
+    per cut, the automatic count), at the densest koma and the default: every interval with
+    in-betweens that is not fast meets C1 and C2, by the pipeline's own flags and recomputed
+    from the schedule's drawings (monaca.quality). Fast intervals slow into their omission by
+    design (spec §3.5 (c)) and are measured by test_fast_motion instead."""
+    _, result = _converted(str(mocap_clip), koma)
+    q = quality(result)
+    spaced = 0
+    for i, iv in enumerate(result.schedule.intervals):
+        rec = result.analysis["inbetweens"][i]
+        where = f"{mocap_clip.name} koma {koma} interval {i} [{iv.start}, {iv.end}]"
+        assert rec["infeasible"] == "none" or (rec["infeasible"] == "no_freedom"
+                                               and len(iv.inbetweens) == iv.end - iv.start - 1), where
+        if iv.inbetweens and not iv.fast:
+            spaced += 1
+            assert rec["c1"] and rec["c2"], where
+            assert q.c1[i] and q.c2[i], where
+    assert spaced == q.spaced_intervals
