@@ -355,10 +355,16 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
         sch.notices.push_back(std::to_string(an.pose_edit.unreachable) +
                               " hand or foot targets were out of reach; those limbs were straightened toward them");
     if (!an.pose_edit.forced_intervals.empty()) {
+        // The first few intervals by number, and how many in all: an hour-long capture has
+        // thousands, and a notice is one line of the schedule file and of the command's output.
+        constexpr std::size_t kListed = 12;
+        const std::vector<int>& fi = an.pose_edit.forced_intervals;
         std::string forced;
-        for (int fi : an.pose_edit.forced_intervals)
-            forced += (forced.empty() ? "" : ", ") + std::to_string(an.pose_edit.intervals[static_cast<std::size_t>(fi)].interval);
-        sch.notices.push_back("torso twist: the key poses force a change below phi or a drawing beyond the deviation bound in intervals " + forced);
+        for (std::size_t k = 0; k < std::min(fi.size(), kListed); ++k)
+            forced += (k == 0 ? "" : ", ") + std::to_string(an.pose_edit.intervals[static_cast<std::size_t>(fi[k])].interval);
+        if (fi.size() > kListed) forced += ", ...";
+        sch.notices.push_back("torso twist: the key poses force a change below phi or a drawing beyond the deviation bound in " +
+                              std::to_string(fi.size()) + (fi.size() == 1 ? " interval: " : " intervals: ") + forced);
     }
     lap("pose editing");
     res.drawings = an.pose_edit.motion;

@@ -156,3 +156,24 @@ def test_inbetweens_meet_the_spacing_conditions(mocap_clip: Path, koma: int) -> 
             assert rec["c1"] and rec["c2"], where
             assert q.c1[i] and q.c2[i], where
     assert spaced == q.spaced_intervals
+
+
+def test_torso_twist_notice_stays_one_short_line(mocap_dir: Path) -> None:
+    """The notice naming the intervals whose key poses force a twist change lists at most 12
+    of them and says how many in all (a long capture has thousands; a notice is one line of
+    the schedule file and of the command's output)."""
+    import re
+
+    m = monaca.read_bvh(str(mocap_dir / "cmu" / "cgspeed_mb" / "05_13.bvh"))
+    frames = list(range(1, m.num_frames)) + list(range(m.num_frames - 2, 0, -1))
+    for motion in (m, m.select_frames(frames * 6, m.fps)):
+        notes = [n for n in monaca.convert(motion).schedule.notices if n.startswith("torso twist")]
+        assert len(notes) == 1
+        found = re.search(r"in (\d+) intervals?: (.*)$", notes[0])
+        assert found, notes[0]
+        total, listed = int(found.group(1)), found.group(2).split(", ")
+        if total <= 12:
+            assert len(listed) == total and "..." not in listed
+        else:
+            assert len(listed) == 13 and listed[-1] == "..."
+    assert total > 12  # the long one
