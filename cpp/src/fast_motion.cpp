@@ -19,8 +19,13 @@ void FastMotionSettings::validate() const {
 
 bool is_fast_interval(const std::vector<double>& speed, FrameRange iv, double height,
                       const FastMotionSettings& s) {
+    if (speed.empty()) return false;
+    return is_fast_interval(speed, iv, height, s, *std::max_element(speed.begin(), speed.end()));
+}
+
+bool is_fast_interval(const std::vector<double>& speed, FrameRange iv, double height,
+                      const FastMotionSettings& s, double clip_peak) {
     if (speed.empty() || iv.first < 0 || iv.last >= static_cast<int>(speed.size()) || iv.last <= iv.first) return false;
-    const double clip_peak = *std::max_element(speed.begin(), speed.end());
     const double peak = *std::max_element(speed.begin() + iv.first, speed.begin() + iv.last + 1);
     if (!(clip_peak > 0.0) || !(height > 0.0)) return false;
     return peak >= s.threshold * clip_peak && peak / height >= s.min_speed;

@@ -124,6 +124,7 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
     const int K = static_cast<int>(keys.size()) - 1;  // intervals
     std::vector<double> speed = an.keyposes.speed;
     if (static_cast<int>(speed.size()) != F) speed.assign(static_cast<std::size_t>(F), 0.0);
+    const double peak_speed = speed.empty() ? 0.0 : *std::max_element(speed.begin(), speed.end());
 
     // Foot contacts (§6 (B)); spans edited by the user replace the detected ones.
     an.contacts = foot_contacts(an.world, fps, H, {an.roles[Role::LeftAnkle], an.roles[Role::RightAnkle]},
@@ -220,7 +221,7 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
         const int obake_hold = settings.timing.obake_hold == 0 ? koma : std::min(settings.timing.obake_hold, koma);
         bool fast = o && o->fast ? *o->fast
                                        : (settings.method == Method::Monaca && settings.fast.enabled &&
-                                          is_fast_interval(speed, FrameRange{a, b}, H, fs));
+                                          is_fast_interval(speed, FrameRange{a, b}, H, fs, peak_speed));
         an.fast[u] = fast;
         if (fast && obake_hold == koma && slots[u] - 1 < fs.obake) {
             // Too short for its obake on the koma grid: drawn as an ordinary interval.

@@ -32,6 +32,11 @@ struct FastMotionSettings {
 /// the per-frame 3D speed S of the clip in units/s, `height` is H.
 bool is_fast_interval(const std::vector<double>& speed, FrameRange interval, double height,
                       const FastMotionSettings& settings);
+/// The same with the clip's peak speed (the maximum of `speed`) given: for testing every
+/// interval of a clip without a pass over the whole clip each time (that pass made the
+/// pipeline's fast test O(frames × intervals): a second at an hour-long capture).
+bool is_fast_interval(const std::vector<double>& speed, FrameRange interval, double height,
+                      const FastMotionSettings& settings, double clip_peak);
 
 struct FastMotionResult {
     std::vector<int> frames;        ///< local frames 0 = L_0 < … < L_m = N of the non-obake drawings
