@@ -23,9 +23,11 @@ same):
   joint's per-frame 2D speeds over the whole clip, taken as a probability distribution over
   frames (``p_k = d_k / Σ d``, ``H = -Σ p ln p / ln(F - 1)``; no histogram); A_j is the
   joint's raw 2D path in the interval over its mean per interval. See :func:`joint_weighting`.
-* **Algorithm 2 (tsume).** n = 1: the candidate at k_h, then the frame whose share of the two
-  new distances is closest to the inverse ratio 1/d_p : 1/d_q (an argmin over all frames, as
-  line 6). n >= 2 starts from the result for n − 1 (final pass included): a candidate at k_h
+* **Algorithm 2 (tsume).** n = 1: the candidate at k_h moves into the longer segment ("in the
+  direction that swaps their order", §5.2) to where its share of the two new distances
+  crosses the inverse ratio 1/d_p : 1/d_q, found by bisection (the share grows with the
+  candidate's frame), and the frame of the two around the crossing that is closer to it is
+  chosen. n >= 2 starts from the result for n − 1 (final pass included): a candidate at k_h
   (nearest free frame below, then above, if taken); the shorter half becomes the maximum
   segment (the inverse ratio swaps the order, as for n = 1), sliding the candidate one frame
   if needed so that it contains step k_h; its ends are pushed outward while it is not the
@@ -33,10 +35,12 @@ same):
   first, while the error of its share to the inverse ratio falls (the move that does not
   reduce it is undone, unlike the pseudo-code's loop); then every other point, from the
   maximum outward alternating sides, goes to the Eq. (2) argmax of weighted linear distances
-  to its neighbours among frames that keep the spacing "not extreme" (local C2 and adjacent
-  ratios ≤ ``max_adjacent_ratio``).
+  to its neighbours among the frames scoring above its own that keep the spacing "not
+  extreme" (local C2 and adjacent ratios ≤ ``max_adjacent_ratio``); when none does, it stays,
+  or walks one frame at a time to where the local order breaks less.
 * **Final pass (guarantee).** V = the total C2 violation (C2 implies C1). The searches
-  compare an estimate of D (single precision, fixed panels; within about 1e-5), every
+  compare an estimate of D (single precision, fixed panels; within about 1e-5 in the
+  median), every
   reported D and the verdict are the true D. Phase 1 is a descent: for each violated pair, push their shared boundary toward the key,
   or shift the whole block of chosen frames between the pair and the maximum segment by one
   frame (one frame passes between the maximum and the pair: the moves "shifting several
@@ -49,11 +53,12 @@ same):
   each knot's ±2 frames on measured single-knot moves (2c), and an exact program on a
   four-knot model of D (segment s from knots s − 1 … s + 2 with the per-joint totals
   frozen; ±2 then ±3 frames, rebuilt around each placement found) from the best placement
-  and from those 2a and 2b built (2d). Every descent takes at most N·(n + 1) moves and
-  phase 2d has a fixed budget of model evaluations. ``infeasible``: ``"none"`` (C1 and C2
-  hold), ``"no_freedom"`` (n = N − 1: every frame is chosen, D is the motion's) or
-  ``"not_found"`` (search exhausted; on the shared clips once in 1753 cases: 002_08.bvh
-  [1224, 1498] at n = 53, 5.1 frames per segment, not proven infeasible).
+  and from those 2a and 2b built (2d); where that fails, 2d's walk again with windows of
+  ±4 … ±6 frames and, for the natural spline, far knots that follow their neighbours (2e).
+  Every descent takes at most N·(n + 1) moves and phases 2d and 2e have fixed budgets of
+  model evaluations. ``infeasible``: ``"none"`` (C1 and C2 hold), ``"no_freedom"`` (n = N −
+  1: every frame is chosen, D is the motion's) or ``"not_found"`` (search exhausted; on the
+  shared clips never, in 1753 cases per curve: the mocap test asserts it).
 * **Even spacing (kin-tou-wari).** Equal quantiles of the raw-path surrogate, corrected five
   times by the true D, then polished by one-frame moves (single boundaries, then blocks);
   ``even_ok`` says whether ``max D <= (1 + even_tolerance) min D`` and ``even_resolution``
