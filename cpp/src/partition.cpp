@@ -550,6 +550,7 @@ public:
         // times its W_j, as the normalized lengths R_j of Algorithm 1 (spec §3.5 "weighted
         // over joints as in 3.4").
         for (int a = 0; a < A; ++a) eq2_weight_.push_back(weight_[a] / path_[a]);
+        for (int a = 0; a < A; ++a) curv_factor_.push_back(weight_[a] * path_[a]);
         // Frame-major copies for estimate(): the active joints of a frame side by side (padded
         // with still zeros to a multiple of 4, so that four joints go through one SSE lane set).
         lanes_ = (A + 3) / 4 * 4;
@@ -620,45 +621,77 @@ public:
     }
 
     /// curvature() for Catmull-Rom from the one cubic it reads, built from the (at most four)
-    /// knots that cubic depends on, with build()'s expressions: the same value, without
-    /// building every segment of every joint after each move of the widening steps.
+    /// knots that cubic depends on, with build()'s expressions, four joints at a time in
+    /// single precision from the chords on (as the estimate's curves: the value only ranks
+    /// the two ends of a segment), without building every segment of every joint after each
+    /// move of the widening steps.
     double curvature_catmull_rom(const std::vector<int>& L, int i) const {
         const int m = static_cast<int>(L.size()) - 1;
         const int seg = std::min(i, m - 1);
-        const double u = i < m ? 0.0 : 1.0, h = static_cast<double>(L[seg + 1] - L[seg]);
-        double sum = 0.0;
+        const float u = i < m ? 0.0f : 1.0f, h = static_cast<float>(L[seg + 1] - L[seg]);
+        const std::size_t Wz = static_cast<std::size_t>(lanes_);
         // The chords the cubic needs: seg − 1 … seg + 1 (the end tangents look one further in).
         const int c_lo = std::max(0, seg - 1), c_hi = std::min(m - 1, seg + 1);
-        double dus[3];
-        Vec2 slopes[3];
-        for (int a = 0; a < active(); ++a) {
-            auto P = [&](int k) -> const Vec2& { return at(a, L[k]); };
+        auto X = [&](int k, int a) { return &xs_[static_cast<std::size_t>(L[k]) * Wz + a]; };
+        auto Y = [&](int k, int a) { return &ys_[static_cast<std::size_t>(L[k]) * Wz + a]; };
+        double sum = 0.0;
+        for (int a = 0; a < lanes_; a += 4) {
+            F4 du[3], sx[3], sy[3], cx[3], cy[3];
             for (int k = c_lo; k <= c_hi; ++k) {
-                const Vec2 chord = P(k + 1) - P(k);
-                dus[k - c_lo] = std::sqrt(glm::length(chord));
-                slopes[k - c_lo] = dus[k - c_lo] > 0.0 ? chord / dus[k - c_lo] : Vec2(0.0);
+                const int c = k - c_lo;
+                cx[c] = diff4(X(k + 1, a), X(k, a));
+                cy[c] = diff4(Y(k + 1, a), Y(k, a));
+                du[c] = sqrt4(sqrt4(cx[c] * cx[c] + cy[c] * cy[c]));
+                const F4 inv = f4(1.0f) / max4(du[c], f4(1e-30f));
+                sx[c] = cx[c] * inv;
+                sy[c] = cy[c] * inv;
             }
-            auto du = [&](int k) { return dus[k - c_lo]; };
-            auto slope = [&](int k) { return slopes[k - c_lo]; };
-            auto inner = [&](int k) {  // tangent at an interior knot
-                const double d0 = du(k - 1), d1 = du(k), total = d0 + d1;
-                return total > 0.0 ? (d1 * slope(k - 1) + d0 * slope(k)) / total : Vec2(0.0);
+            auto inner = [&](int k, F4& tx, F4& ty) {  // tangent at an interior knot
+                const int c0 = k - 1 - c_lo, c1 = k - c_lo;
+                const F4 inv = f4(1.0f) / max4(du[c0] + du[c1], f4(1e-30f));
+                tx = (du[c1] * sx[c0] + du[c0] * sx[c1]) * inv;
+                ty = (du[c1] * sy[c0] + du[c0] * sy[c1]) * inv;
             };
-            auto tangent = [&](int k) {
-                if (m == 1) return slope(0);
-                if (k == 0) return 1.5 * slope(0) - 0.5 * inner(1);
-                if (k == m) return 1.5 * slope(m - 1) - 0.5 * inner(m - 1);
-                return inner(k);
+            auto tangent = [&](int k, F4& tx, F4& ty) {
+                if (m == 1) {
+                    tx = sx[0];
+                    ty = sy[0];
+                } else if (k == 0) {
+                    F4 ix, iy;
+                    inner(1, ix, iy);
+                    tx = f4(1.5f) * sx[0 - c_lo] - f4(0.5f) * ix;
+                    ty = f4(1.5f) * sy[0 - c_lo] - f4(0.5f) * iy;
+                } else if (k == m) {
+                    F4 ix, iy;
+                    inner(m - 1, ix, iy);
+                    tx = f4(1.5f) * sx[m - 1 - c_lo] - f4(0.5f) * ix;
+                    ty = f4(1.5f) * sy[m - 1 - c_lo] - f4(0.5f) * iy;
+                } else {
+                    inner(k, tx, ty);
+                }
             };
-            const Vec2 p0 = P(seg), p1 = P(seg + 1);
-            const double d = du(seg);
-            const Vec2 t0 = d * tangent(seg), t1 = d * tangent(seg + 1);
-            const Cubic c{p0, t0, 3.0 * (p1 - p0) - 2.0 * t0 - t1, 2.0 * (p0 - p1) + t0 + t1};
-            const Vec2 v = (c.c1 + u * (2.0 * c.c2 + 3.0 * u * c.c3)) / h;
-            const Vec2 acc = (2.0 * c.c2 + 6.0 * u * c.c3) / (h * h);
-            const double sp = glm::length(v);
-            const double cube = sp * sp * sp;
-            if (cube > 0.0) sum += weight_[a] * std::abs(v.x * acc.y - v.y * acc.x) / cube * path_[a];
+            F4 t0x, t0y, t1x, t1y;
+            tangent(seg, t0x, t0y);
+            tangent(seg + 1, t1x, t1y);
+            const int cs = seg - c_lo;
+            const F4 d = du[cs];
+            t0x = d * t0x;
+            t0y = d * t0y;
+            t1x = d * t1x;
+            t1y = d * t1y;
+            // P = p0 + c1 s + c2 s² + c3 s³ with c1 = t0, c2 = 3Δ − 2t0 − t1, c3 = −2Δ + t0 + t1.
+            const F4 c2x = f4(3.0f) * cx[cs] - f4(2.0f) * t0x - t1x, c2y = f4(3.0f) * cy[cs] - f4(2.0f) * t0y - t1y;
+            const F4 c3x = t0x + t1x - f4(2.0f) * cx[cs], c3y = t0y + t1y - f4(2.0f) * cy[cs];
+            const F4 U = f4(u), ih = f4(1.0f / h), ih2 = f4(1.0f / (h * h));
+            const F4 vx = (t0x + U * (f4(2.0f) * c2x + f4(3.0f) * U * c3x)) * ih;
+            const F4 vy = (t0y + U * (f4(2.0f) * c2y + f4(3.0f) * U * c3y)) * ih;
+            const F4 ax = (f4(2.0f) * c2x + f4(6.0f) * U * c3x) * ih2;
+            const F4 ay = (f4(2.0f) * c2y + f4(6.0f) * U * c3y) * ih2;
+            const F4 sp2 = vx * vx + vy * vy;
+            const F4 cube = sp2 * sqrt4(sp2);
+            const F4 cross = vx * ay - vy * ax;
+            const F4 kappa = positive_or_zero(cube, max4(cross, f4(0.0f) - cross) / max4(cube, f4(1e-30f)));
+            for (int l = 0; l < 4 && a + l < active(); ++l) sum += curv_factor_[a + l] * static_cast<double>(kappa[l]);
         }
         return sum;
     }
@@ -988,18 +1021,12 @@ private:
         if (local)
             for (std::size_t i = 0; i < knots; ++i) knot_dirty_[i] = L[i] != est_frames_[i];
         est_frames_ = L;
-        px_.resize(knots * Wz);
-        py_.resize(knots * Wz);
-        for (int i = 0; i <= m; ++i) {
-            if (!knot_dirty_[i]) continue;
-            std::copy_n(&xs_[static_cast<std::size_t>(L[i]) * Wz], W, &px_[i * Wz]);
-            std::copy_n(&ys_[static_cast<std::size_t>(L[i]) * Wz], W, &py_[i * Wz]);
-        }
         // Speed polynomial of every (segment, joint), P'(s) = a + b s + q s², in single
         // precision: segment s holds a_x, a_y, b_x, b_y, q_x, q_y, W values each.
         coef_.resize(static_cast<std::size_t>(m) * 6 * Wz);
-        auto X = [&](int i) { return &px_[i * Wz]; };
-        auto Y = [&](int i) { return &py_[i * Wz]; };
+        // Knot i's positions: the chosen frame's row of the frame-major copies.
+        auto X = [&](int i) { return &xs_[static_cast<std::size_t>(L[i]) * Wz]; };
+        auto Y = [&](int i) { return &ys_[static_cast<std::size_t>(L[i]) * Wz]; };
         if (type_ == CurveType::NaturalCubic) {
             prepare_knots(L);
             mx_.resize(knots * Wz);
@@ -1490,7 +1517,7 @@ private:
     int frames_, N_;
     bool still_ = false;
     std::vector<int> joints_;
-    std::vector<double> weight_, path_, eq2_weight_, eq2_lanes_;
+    std::vector<double> weight_, path_, eq2_weight_, eq2_lanes_, curv_factor_;
     std::vector<Vec2> pos_;
     // Remembered placements of one size (direct-mapped by hash; see lookup()).
     static constexpr std::size_t kMemoSlots = 512;
@@ -1503,7 +1530,7 @@ private:
     std::vector<double> len_, cprime_, denom_, lower_, du_;
     // estimate(): frame-major positions and its work arrays (index knot or segment × lanes_).
     int lanes_ = 0;
-    std::vector<double> xs_, ys_, px_, py_, rx_, ry_, mx_, my_;
+    std::vector<double> xs_, ys_, rx_, ry_, mx_, my_;
     std::vector<float> coef_, seglen_;
     // Phase 2d's frozen model (freeze()): positions, joint factors, second derivatives.
     std::vector<float> xf_, yf_, fscale_, fMx_, fMy_;
