@@ -2669,6 +2669,9 @@ double spread_of(const std::vector<double>& D) {
 // one-frame moves of single boundaries (see below). Every loop is bounded (5 corrections,
 // 2 · N·(n + 1) polishing moves). The search compares the estimate of D (Measure::estimate);
 // the D returned is distances().
+// How far one boundary may jump in even spacing's last polish (see even_frames).
+constexpr int kEvenReach = 12;
+
 std::vector<int> even_frames(Measure& m, int n, std::vector<double>& D) {
     const int N = m.N();
     std::vector<int> L;
@@ -2715,48 +2718,60 @@ std::vector<int> even_frames(Measure& m, int n, std::vector<double>& D) {
             best = L;
         }
     }
-    L = best;
-    m.estimate(L, D);
-    // Polish: steepest descent over one-frame moves of single boundaries, first on the
-    // spread of log D (smooth: every segment counts), then on max/min itself.
-    const long bound = static_cast<long>(N) * (n + 1);
-    auto log_spread = [](const std::vector<double>& d) {
-        double mean = 0.0;
-        for (double x : d) mean += std::log(std::max(x, 1e-300));
-        mean /= static_cast<double>(d.size());
-        double v = 0.0;
-        for (double x : d) v += std::pow(std::log(std::max(x, 1e-300)) - mean, 2);
-        return v;
-    };
-    std::vector<int> trial, cand;
-    std::vector<double> TD;
-    for (int objective = 0; objective < 2; ++objective) {
-        auto score = [&](const std::vector<double>& d) { return objective == 0 ? log_spread(d) : spread_of(d); };
-        double cur = score(D);
-        for (long it = 0; it < bound; ++it) {
-            double best_score = cur;
-            cand.clear();
-            for (int i = 1; i <= n; ++i)
-                for (int dir : {-1, +1}) {
-                    const int to = L[i] + dir;
-                    if (to <= L[i - 1] || to >= L[i + 1]) continue;
-                    trial = L;
-                    trial[i] = to;
-                    m.estimate(trial, TD);
-                    const double sc = score(TD);
-                    if (sc < best_score * (1.0 - 1e-12)) {
-                        best_score = sc;
-                        cand = trial;
+    // Polish (below) from the surrogate's best placement and from evenly spaced frames, and
+    // keep the one whose D (not its estimate) is the more even: a second start reaches the
+    // basins the first misses.
+    std::vector<int> even;
+    evenly_spaced(even, N, n);
+    std::vector<int> polished[2] = {best, even};
+    std::vector<double> spreads(2);
+    for (int start = 0; start < 2; ++start) {
+        L = polished[start];
+        m.estimate(L, D);
+        // Polish: steepest descent over one-frame moves of single boundaries, first on the
+        // spread of log D (smooth: every segment counts), then on max/min itself.
+        const long bound = static_cast<long>(N) * (n + 1);
+        auto log_spread = [](const std::vector<double>& d) {
+            double mean = 0.0;
+            for (double x : d) mean += std::log(std::max(x, 1e-300));
+            mean /= static_cast<double>(d.size());
+            double v = 0.0;
+            for (double x : d) v += std::pow(std::log(std::max(x, 1e-300)) - mean, 2);
+            return v;
+        };
+        std::vector<int> trial, cand;
+        std::vector<double> TD;
+        for (int objective = 0; objective < 2; ++objective) {
+            auto score = [&](const std::vector<double>& d) { return objective == 0 ? log_spread(d) : spread_of(d); };
+            double cur = score(D);
+            for (long it = 0; it < bound; ++it) {
+                double best_score = cur;
+                cand.clear();
+                for (int i = 1; i <= n; ++i)
+                    for (int dir : {-1, +1}) {
+                        const int to = L[i] + dir;
+                        if (to <= L[i - 1] || to >= L[i + 1]) continue;
+                        trial = L;
+                        trial[i] = to;
+                        m.estimate(trial, TD);
+                        const double sc = score(TD);
+                        if (sc < best_score * (1.0 - 1e-12)) {
+                            best_score = sc;
+                            cand = trial;
+                        }
                     }
-                }
-            if (cand.empty() && objective == 1) {
-                // Singles are stuck: shift blocks of consecutive boundaries (one segment moves
-                // as a whole, the two around it trade a frame).
-                for (int lo = 1; lo <= n; ++lo)
-                    for (int hi = lo + 1; hi <= n; ++hi)
-                        for (int dir : {-1, +1}) {
+                // Singles of one frame are stuck: a boundary jumps 2 … kEvenReach frames (the max
+                // and min segments may be apart, with plateaus between them that one-frame moves
+                // cannot cross; measured on the shared clips, n = 1, 2 against exhaustive
+                // search: 5 of 156 cases had stopped short of the optimum, two above 10% where
+                // 2–4% was possible).
+                for (int step = 2; step <= kEvenReach && cand.empty() && objective == 1; ++step)
+                    for (int i = 1; i <= n; ++i)
+                        for (int dir : {-step, +step}) {
+                            const int to = L[i] + dir;
+                            if (to <= L[i - 1] || to >= L[i + 1]) continue;
                             trial = L;
-                            if (!shift_block(trial, lo, hi, dir)) continue;
+                            trial[i] = to;
                             m.estimate(trial, TD);
                             const double sc = score(TD);
                             if (sc < best_score * (1.0 - 1e-12)) {
@@ -2764,13 +2779,33 @@ std::vector<int> even_frames(Measure& m, int n, std::vector<double>& D) {
                                 cand = trial;
                             }
                         }
+                if (cand.empty() && objective == 1) {
+                    // Singles are stuck: shift blocks of consecutive boundaries (one segment moves
+                    // as a whole, the two around it trade a frame).
+                    for (int lo = 1; lo <= n; ++lo)
+                        for (int hi = lo + 1; hi <= n; ++hi)
+                            for (int dir : {-1, +1}) {
+                                trial = L;
+                                if (!shift_block(trial, lo, hi, dir)) continue;
+                                m.estimate(trial, TD);
+                                const double sc = score(TD);
+                                if (sc < best_score * (1.0 - 1e-12)) {
+                                    best_score = sc;
+                                    cand = trial;
+                                }
+                            }
+                }
+                if (cand.empty()) break;
+                L = cand;
+                cur = best_score;
             }
-            if (cand.empty()) break;
-            L = cand;
-            cur = best_score;
+            m.estimate(L, D);
         }
-        m.estimate(L, D);
+        m.distances(L, D);
+        polished[start] = L;
+        spreads[start] = spread_of(D);
     }
+    L = polished[spreads[1] < spreads[0] ? 1 : 0];
     m.distances(L, D);  // the reported D
     return L;
 }

@@ -196,6 +196,31 @@ def test_even_spacing_within_tolerance_where_frames_allow(mocap_clip: Path):
             assert r.even_ok == (r.even_spread <= 0.1), where
 
 
+def test_even_spacing_is_the_best_whole_frames_allow_for_one_and_two_inbetweens(mocap_clip: Path):
+    """Against exhaustive search (every placement of n = 1, and of n = 2 on intervals of at
+    most 90 frames): even spacing's max D / min D − 1 is within 0.02 of the smallest any
+    placement reaches (the search ranks placements by the estimate of D, within about 1e-2
+    of D on a natural cubic, see partition.cpp), and it is within 10% wherever some
+    placement is within 9%. Measured: 154 of the 156 cases are the optimum; the other two are
+    2.6% against 1.6% and 2.0%."""
+    for a, b, iv, W in intervals(mocap_clip):
+        N = b - a
+        for n in (1, 2):
+            if N < n + 2 or (n == 2 and N > 90):
+                continue
+            r = P.partition_even(iv, n, P.InbetweenSettings(spacing="even"), weights=W)
+            if n == 1:
+                placements = [[0, k, N] for k in range(1, N)]
+            else:
+                placements = [[0, k, l, N] for k in range(1, N - 1) for l in range(k + 1, N)]
+            best = min(float(D.max() / D.min() - 1.0)
+                       for D in (P.segment_distances(iv, L, "natural_cubic", weights=W) for L in placements))
+            where = f"{mocap_clip.name} [{a}, {b}] n={n}: spread {r.even_spread:.4f}, best {best:.4f}"
+            assert r.even_spread <= best + 0.02, where
+            if best <= 0.09:
+                assert r.even_ok, where
+
+
 def test_automatic_count_respects_slots_and_threshold(mocap_clip: Path):
     s = P.InbetweenSettings()
     for a, b, iv, W in intervals(mocap_clip):
