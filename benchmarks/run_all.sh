@@ -16,11 +16,11 @@ quick=()
 [[ "${1:-}" == "--quick" ]] && quick=(--quick)
 
 out=benchmarks/RESULTS.md
-tmp=$(mktemp benchmarks/.RESULTS.XXXXXX.md)
-trap 'rm -f "$tmp"' EXIT
-
+# The tree's state before the temporary file below exists (it would count as a change).
 rev=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
 dirty=$(git status --porcelain 2>/dev/null | grep -q . && echo " + uncommitted changes" || true)
+tmp=$(mktemp benchmarks/.RESULTS.XXXXXX.md)
+trap 'rm -f "$tmp"' EXIT
 {
   echo "# MoNACA benchmark results"
   echo
