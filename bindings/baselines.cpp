@@ -88,9 +88,9 @@ void bind_baselines(py::module_& m) {
         return roberts_selection_error(view, frames, o);
     }, py::arg("points"), py::arg("frames"), py::arg("error") = "max", py::arg("time_scale") = 1.0);
     m.def("roberts_error_table", [](const py::object& points, int first, int last,
-                                    const std::string& error, double time_scale) {
+                                    const std::string& error, double time_scale, const std::string& table) {
         const auto [arr, view] = poses_from_numpy(points, "points");
-        const RobertsOptions o = roberts_options(error, time_scale);
+        const RobertsOptions o = roberts_options(error, time_scale, table);
         std::vector<double> t;
         {
             py::gil_scoped_release release;
@@ -101,7 +101,7 @@ void bind_baselines(py::module_& m) {
         std::copy(t.begin(), t.end(), out.mutable_data());
         return out;
     }, py::arg("points"), py::arg("first"), py::arg("last"), py::arg("error") = "max",
-       py::arg("time_scale") = 1.0);
+       py::arg("time_scale") = 1.0, py::arg("table") = "gram");
     m.def("roberts_inbetweens", [](const py::object& points, int first, int last, int count,
                                    const std::string& error, double time_scale, const std::string& table) {
         const auto [arr, view] = poses_from_numpy(points, "points");

@@ -404,6 +404,20 @@ double direct_error(const PoseView& points, int i, int j, const RobertsOptions& 
     return sse ? acc : std::sqrt(acc);
 }
 
+// The L×L table with err(first + k, first + e) at row e, column k < e, as options.table
+// builds it: the Gram table for spans of at most W frame steps (error_table_mixed), or the
+// released code's, every pair point by point.
+std::vector<double> lower_error_table(const PoseView& points, int first, int last, const RobertsOptions& options,
+                                      int W) {
+    if (options.table != RobertsTable::Direct) return error_table_mixed(points, first, last, options, W);
+    const int N = last - first;
+    const std::size_t Ls = static_cast<std::size_t>(N) + 1;
+    std::vector<double> table(Ls * Ls, 0.0);
+    for (int e = 1; e <= N; ++e)
+        for (int k = 0; k < e; ++k) table[e * Ls + k] = direct_error(points, first + k, first + e, options);
+    return table;
+}
+
 }  // namespace
 
 double roberts_segment_error(const PoseView& points, int i, int j, const RobertsOptions& options) {
@@ -444,7 +458,7 @@ std::vector<double> roberts_error_table(const PoseView& points, int first, int l
     check_finite(points, first, last, "points");
     const int L = last - first + 1;
     const std::size_t Ls = static_cast<std::size_t>(L);
-    std::vector<double> table = error_table_mixed(points, first, last, options, L - 1);
+    std::vector<double> table = lower_error_table(points, first, last, options, L - 1);
     // Move err from the lower triangle to the upper (over the Gram products) and clear the
     // lower one, so that element (i, j), i < j, is err(i, j).
     for (std::size_t i = 0; i < Ls; ++i) {
@@ -467,17 +481,9 @@ BaselineSelection roberts_inbetweens(const PoseView& points, int first, int last
 
     const Band band{last - first, count + 1, last - first - count};
     const std::size_t Ls = static_cast<std::size_t>(band.N) + 1;
-    std::vector<double> table;
-    if (options.table == RobertsTable::Direct) {
-        // The released code's table: every pair of the window, each entry point by point.
-        table.assign(Ls * Ls, 0.0);
-        for (int e = 1; e <= band.N; ++e)
-            for (int k = 0; k < e; ++k) table[e * Ls + k] = direct_error(points, first + k, first + e, options);
-    } else {
-        // A segment (k, e) of the programme spans at most W frame steps (the others need one
-        // step each), so only those pairs of the error table are computed.
-        table = error_table_mixed(points, first, last, options, band.W);
-    }
+    // A segment (k, e) of the programme spans at most W frame steps (the others need one
+    // step each), so the Gram table computes only those pairs.
+    const std::vector<double> table = lower_error_table(points, first, last, options, band.W);
     const auto err_row = [&](int e) { return table.data() + static_cast<std::size_t>(e) * Ls; };
     const bool sse = options.error == RobertsError::SumSquaredLineDistance;
 

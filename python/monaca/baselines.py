@@ -144,11 +144,13 @@ def roberts_selection_error(points, frames, *, error: str = "max",
 
 
 def roberts_error_table(points, first: int, last: int, *, error: str = "max",
-                        time_scale: float = 1.0) -> np.ndarray:
+                        time_scale: float = 1.0, table: str = "gram") -> np.ndarray:
     """The ``(L, L)`` error table of ``[first, last]`` the dynamic programme uses:
-    element ``[i, j]`` is ``err(first + i, first + j)`` for ``i < j``, 0 elsewhere."""
+    element ``[i, j]`` is ``err(first + i, first + j)`` for ``i < j``, 0 elsewhere.
+    ``table``: ``"gram"`` (from a Gram matrix) or ``"direct"`` (every entry point by point,
+    :func:`roberts_segment_error`, as the released code)."""
     return _core.roberts_error_table(_poses(points), int(first), int(last), error,
-                                     float(time_scale))
+                                     float(time_scale), table)
 
 
 def roberts_inbetweens(points, first: int, last: int, count: int, *, error: str = "max",

@@ -281,6 +281,10 @@ def test_roberts_error_table_matches_the_reference_on_real_data(mocap_clip):
         assert got.shape == (L, L)
         scale = 1.0 + want
         assert np.max(np.abs(got - want) / scale) < 1e-9
+        # The released code's way: every entry point by point, the reference's own numbers.
+        direct = bl.roberts_error_table(m.world_positions(), s, s + L - 1, error=error, table="direct")
+        assert np.max(np.abs(direct - want) / scale) < 1e-12
+        assert direct[3, 17] == bl.roberts_segment_error(m.world_positions(), s + 3, s + 17, error=error)
 
 
 def test_dynamic_programmes_match_brute_force_on_real_data(mocap_clip):

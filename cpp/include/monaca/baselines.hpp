@@ -188,7 +188,8 @@ double roberts_selection_error(const PoseView& points, const std::vector<int>& f
 ///   dist(k, line ij)² = |u_k|² − (u_k·u_j)²/|u_j|²,  u_p = point_p − point_i,
 /// with the frame coordinate's part of each product added exactly. It agrees with
 /// roberts_segment_error to about 1e-16 · Σ|x − mean|² in the squared distance (tests compare
-/// them). Throws like roberts_inbetweens.
+/// them). With options.table Direct, every entry is roberts_segment_error's (O(L³·J·dim)).
+/// Throws like roberts_inbetweens.
 std::vector<double> roberts_error_table(const PoseView& points, int first, int last,
                                         const RobertsOptions& options = {});
 
