@@ -81,7 +81,7 @@ constexpr double kExpTaylor[13] = {1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 36
                                    1.0 / 24.0,        1.0 / 6.0,         0.5,             1.0,
                                    1.0};
 constexpr double kExpShift = 6755399441055744.0;  // 1.5·2^52: adding it rounds to an integer
-constexpr std::int64_t kExpShiftBits = 0x4338000000000000LL;
+constexpr std::uint64_t kExpShiftBits = 0x4338000000000000ULL;
 constexpr double kLog2e = 1.4426950408889634, kLn2Hi = 6.93147180369123816490e-01,
                  kLn2Lo = 1.90821492927058770002e-10;
 
@@ -92,9 +92,11 @@ inline double exp_bounded(double x) {
     const double r = (x - n * kLn2Hi) - n * kLn2Lo;
     double p = kExpTaylor[0];
     for (int k = 1; k < 13; ++k) p = p * r + kExpTaylor[k];
-    std::int64_t bits;
+    std::uint64_t bits;
     std::memcpy(&bits, &t, sizeof bits);
-    const std::int64_t e = (bits - kExpShiftBits + 1023) << 52;  // 2^n: n + 1023 is a valid exponent
+    // 2^n: n + 1023 is a valid exponent. Unsigned arithmetic, so that a NaN x (whose t holds
+    // no integer) computes without undefined behaviour; p is NaN then, and so is the result.
+    const std::uint64_t e = (bits - kExpShiftBits + 1023u) << 52;
     double scale;
     std::memcpy(&scale, &e, sizeof scale);
     return p * scale;
@@ -114,7 +116,7 @@ inline __m128d sigmoid2(__m128d d, double mean, double scale) {
     __m128d p = _mm_set1_pd(kExpTaylor[0]);
     for (int k = 1; k < 13; ++k) p = _mm_add_pd(_mm_mul_pd(p, r), _mm_set1_pd(kExpTaylor[k]));
     const __m128i e = _mm_slli_epi64(
-        _mm_add_epi64(_mm_sub_epi64(_mm_castpd_si128(t), _mm_set1_epi64x(kExpShiftBits)), _mm_set1_epi64x(1023)), 52);
+        _mm_add_epi64(_mm_sub_epi64(_mm_castpd_si128(t), _mm_set1_epi64x(static_cast<long long>(kExpShiftBits))), _mm_set1_epi64x(1023)), 52);
     const __m128d ex = _mm_mul_pd(p, _mm_castsi128_pd(e));
     return _mm_div_pd(_mm_set1_pd(1.0), _mm_add_pd(_mm_set1_pd(1.0), ex));
 }

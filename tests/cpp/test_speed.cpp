@@ -148,6 +148,19 @@ TEST_CASE("weighted_speed: the sigmoid weights equal std::exp's on many joints")
     CHECK(worst < 1e-14);
 }
 
+TEST_CASE("weighted_speed: displacements that overflowed give NaN or inf, without undefined behaviour") {
+    // A BVH with values near 1e308 overflows in FK (found by fuzz_bvh: the exponential's
+    // shift of a NaN's bits was undefined); the speed stays a non-finite number, as with
+    // std::exp, and the sanitizer build runs this.
+    JointScalars d(3, 5, 1.0);
+    d.at(1, 2) = std::numeric_limits<double>::infinity();
+    d.at(2, 0) = std::numeric_limits<double>::quiet_NaN();
+    const std::vector<double> s = weighted_speed(d, 30.0);
+    CHECK(!std::isfinite(s[1]));
+    CHECK(std::isnan(s[2]));
+    CHECK(s[0] == doctest::Approx(30.0));
+}
+
 TEST_CASE("weighted_speed: the weighting does not depend on the unit") {
     Positions p = figure(60, false);
     const std::vector<double> s1 = speed_distribution(p, 120.0);
