@@ -97,8 +97,6 @@ template <class Arr>
 class FramesJointsArg {
 public:
     const Arr& get() const { return held_ != nullptr ? *held_ : copy_; }
-    /// True when no copy was made.
-    bool in_place() const { return held_ != nullptr; }
 
 private:
     template <class A>

@@ -141,7 +141,7 @@ Positions world_positions(const Motion& motion) {
 }
 
 Positions world_positions(const Motion& motion, int threads) {
-    require_range("threads", threads, 0, 256);
+    require_range("threads", threads, 0, kMaxThreads);
     Positions pos(motion.num_frames(), motion.num_joints());
     detail::parallel_chunks(motion.num_frames(), threads, 4096,
                             [&](int first, int last) { fk_frames(motion, first, last, pos, nullptr); });

@@ -24,6 +24,7 @@
 #include "monaca/speed.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -828,11 +829,18 @@ public:
         const float* mly = frozen_lo ? &fMy_[(s - 2) * Wz] : nullptr;
         const float* mhx = frozen_hi ? &fMx_[(s + 3) * Wz] : nullptr;
         const float* mhy = frozen_hi ? &fMy_[(s + 3) * Wz] : nullptr;
-        float node[8], weight[8];
-        for (int k = 0; k < 8; ++k) {
-            node[k] = static_cast<float>(0.5 + 0.5 * g.x[k]);
-            weight[k] = static_cast<float>(0.5 * g.w[k]);
-        }
+        // The 8-point rule on [0, 1] in single precision, made once (this is phases 2d/2e's
+        // innermost call).
+        static const std::array<float, 16> rule = [&g] {
+            std::array<float, 16> r{};
+            for (int k = 0; k < 8; ++k) {
+                r[k] = static_cast<float>(0.5 + 0.5 * g.x[k]);
+                r[8 + k] = static_cast<float>(0.5 * g.w[k]);
+            }
+            return r;
+        }();
+        const float* node = rule.data();
+        const float* weight = rule.data() + 8;
         F4 acc = f4(0.0f);
         for (std::size_t a = 0; a < Wz; a += 4) {
             auto X = [&](int i) { return load4(&xf_[static_cast<std::size_t>(x[i]) * Wz + a]); };
@@ -2365,12 +2373,11 @@ private:
             }
             return true;
         };
-        // Feasible at all (ρ = 1)? Then with the largest margin that works.
+        // Feasible at all (ρ = 1)? Then with the largest margin that works. (A failed solve
+        // leaves `out` as the last one that succeeded.)
         if (solve(1.0)) {
-            const std::vector<int> feasible = out;
             for (double rho : {1.002, 1.0005})
-                if (solve(rho)) return out != L;
-            out = feasible;
+                if (solve(rho)) break;
             return out != L;
         }
         // Infeasible on the model within reach: the placement whose worst reversed pair is
@@ -2390,8 +2397,7 @@ private:
             else
                 hi = mid;
         }
-        solve(lo);
-        return out != L;
+        return out != L;  // the solve at lo, the last that succeeded
     }
 
     void measure(const std::vector<int>& L, bool on_d) {
@@ -2637,7 +2643,7 @@ private:
     std::vector<int> lpar_, rpar_;
     // Phase 2d's work: model segments evaluated in this final pass, and the budget (a round
     // starts only below it, so a final pass evaluates at most the budget plus one round's
-    // m·(2·reach + 1)^4; each round also runs at most 13 programs on the segments it
+    // m·(2·reach + 1)^4; each round also runs at most 10 programs on the segments it
     // evaluated). On the shared clips the passes that reach phase 2d evaluate 5e3–8e5.
     static constexpr long kWindowBudget = 1500000;
     // Phase 2e's budget, on top of what 2d evaluated: its rounds (at most m·13^4 model
@@ -2664,13 +2670,16 @@ double spread_of(const std::vector<double>& D) {
     return *lo > 0.0 ? *hi / *lo - 1.0 : std::numeric_limits<double>::infinity();
 }
 
-// Start from equal quantiles of the raw-path surrogate, then correct it by the true D a few
-// times (each segment's surrogate density scaled by D/surrogate, re-quantiled), then polish by
-// one-frame moves of single boundaries (see below). Every loop is bounded (5 corrections,
-// 2 · N·(n + 1) polishing moves). The search compares the estimate of D (Measure::estimate);
-// the D returned is distances().
 // How far one boundary may jump in even spacing's last polish (see even_frames).
 constexpr int kEvenReach = 12;
+
+// Start from equal quantiles of the raw-path surrogate, then correct it by the true D a few
+// times (each segment's surrogate density scaled by D/surrogate, re-quantiled), then polish
+// from that placement and from evenly spaced frames: moves of single boundaries by one
+// frame, then jumps of 2 … kEvenReach frames and block shifts (see below). Every loop is
+// bounded (5 corrections; per start two objectives of at most N·(n + 1) accepted moves
+// each). The search compares the estimate of D (Measure::estimate); the D returned is
+// distances().
 
 std::vector<int> even_frames(Measure& m, int n, std::vector<double>& D) {
     const int N = m.N();
@@ -2724,8 +2733,9 @@ std::vector<int> even_frames(Measure& m, int n, std::vector<double>& D) {
     std::vector<int> even;
     evenly_spaced(even, N, n);
     std::vector<int> polished[2] = {best, even};
-    std::vector<double> spreads(2);
+    std::vector<double> spreads(2, std::numeric_limits<double>::infinity());
     for (int start = 0; start < 2; ++start) {
+        if (start == 1 && even == best) break;  // the same polish again
         L = polished[start];
         m.estimate(L, D);
         // Polish: steepest descent over one-frame moves of single boundaries, first on the

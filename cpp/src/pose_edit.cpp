@@ -334,7 +334,7 @@ PoseEditResult edit_drawings(const Motion& motion, const RoleMap& roles,
                              const std::vector<PoseEditOverride>& per_interval, double fps,
                              const Positions* world, int threads) {
     settings.validate();
-    require_range("threads", threads, 0, 256);
+    require_range("threads", threads, 0, kMaxThreads);
     require_range("pose_edit.fps", fps, 1e-3, 1e4);
     const Skeleton& sk = motion.skeleton();
     const int F = motion.num_frames(), J = motion.num_joints();

@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
-#include <iterator>
 #include <limits>
 #include <memory>
 #include <queue>
@@ -198,7 +197,7 @@ std::vector<PoseTriangle> pose_triangles(const Positions& world, const RoleMap& 
 
 std::vector<PoseTriangle> pose_triangles(const Positions& world, const RoleMap& roles,
                                          const std::vector<Vec3>& face, int threads) {
-    require_range("threads", threads, 0, 256);
+    require_range("threads", threads, 0, kMaxThreads);
     check_roles(roles, world.num_joints,
                 {Role::Head, Role::LeftElbow, Role::RightElbow, Role::LeftWrist,
                  Role::RightWrist, Role::LeftKnee, Role::RightKnee, Role::LeftAnkle,
@@ -926,7 +925,7 @@ Vec3 RangeView::best_view(Search search) const {
                         continue;
                     }
                     const double s = scorer.score(runs[i]->cand_angle[c], u);
-                    seen.emplace_back(u, scored.size());
+                    if (one_angle) seen.emplace_back(u, scored.size());  // only searched then
                     scored.emplace_back(s, frame);
                     best = std::max(best, s);
                 }

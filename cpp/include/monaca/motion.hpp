@@ -62,7 +62,7 @@ private:
 /// World positions of every joint at every frame (F × J), in the motion's own axes/units.
 Positions world_positions(const Motion& motion);
 /// The same positions computed on `threads` threads (0 = one per CPU), frames split in
-/// ranges: equal to the serial result to the bit. SettingsError outside [0, 256].
+/// ranges: equal to the serial result to the bit. SettingsError outside [0, kMaxThreads].
 Positions world_positions(const Motion& motion, int threads);
 /// World rotations of every joint at every frame (F × J).
 Rotations world_rotations(const Motion& motion);

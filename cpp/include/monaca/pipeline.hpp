@@ -72,7 +72,4 @@ struct ConversionResult {
 ConversionResult convert(const Motion& motion, const Settings& settings = {},
                          const std::string& source_path = "", int threads = 0);
 
-/// The largest `threads` convert accepts.
-constexpr int kMaxThreads = 256;
-
 }  // namespace monaca

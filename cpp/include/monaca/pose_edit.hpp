@@ -274,7 +274,7 @@ struct PoseEditResult {
 /// motion has the given fps. `world`: the motion's world positions (world_positions) when
 /// the caller has them already, so they are not computed again (InputError when its size is
 /// not the motion's). `threads`: drawings edited on that many threads (0 = one per CPU; the
-/// result does not depend on it), SettingsError outside [0, 256].
+/// result does not depend on it), SettingsError outside [0, kMaxThreads].
 ///
 /// Throws SettingsError for bad settings or overrides (naming "pose_edit.*"), InputError for
 /// drawings that are not as described (naming the drawing), a source frame or contact span

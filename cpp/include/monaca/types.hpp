@@ -36,6 +36,9 @@ struct FrameJointArray {
     bool empty() const { return data.empty(); }
 };
 
+/// The largest `threads` any stage accepts (convert, FK, the pose triangles, the pose edits).
+constexpr int kMaxThreads = 256;
+
 /// World (or local) joint positions, F × J.
 using Positions = FrameJointArray<Vec3>;
 /// Joint positions projected by a camera, F × J (units relative to the character height).

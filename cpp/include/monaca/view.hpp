@@ -70,7 +70,7 @@ std::vector<Vec3> face_directions_from_bone(const Rotations& world_rotations, in
 std::vector<PoseTriangle> pose_triangles(const Positions& world, const RoleMap& roles,
                                          const std::vector<Vec3>& face);
 /// The same on `threads` threads (0 = one per CPU), frames split in ranges: equal to the
-/// one-thread result to the bit, errors naming the same frame. SettingsError outside [0, 256].
+/// one-thread result to the bit, errors naming the same frame. SettingsError outside [0, kMaxThreads].
 std::vector<PoseTriangle> pose_triangles(const Positions& world, const RoleMap& roles,
                                          const std::vector<Vec3>& face, int threads);
 
@@ -93,7 +93,7 @@ struct ViewAnalysis {
 ViewAnalysis analyse_views(const Positions& world, const RoleMap& roles,
                            const std::vector<Vec3>& face_directions = {});
 /// The same on `threads` threads (0 = one per CPU) for the per-frame triangles: equal to the
-/// one-thread result to the bit. SettingsError ("threads") outside [0, 256].
+/// one-thread result to the bit. SettingsError ("threads") outside [0, kMaxThreads].
 ViewAnalysis analyse_views(const Positions& world, const RoleMap& roles,
                            const std::vector<Vec3>& face_directions, int threads);
 
