@@ -424,17 +424,12 @@ def main(argv=None) -> int:
                   "met" if mo <= mr else "missed"])
         t.append(["paper case: MoNACA extraction < 2 ms", f"{fmt_time(mo)} wall (CPU {fmt_time(p_mo.extraction_cpu)})",
                   "met" if mo < 2e-3 else "missed"])
-        direct = paper.get(ROBERTS_DIRECT)
-        if direct is not None:
-            rd = direct.extraction
-            t.append(["paper case: Roberts ≥ 20× MoNACA",
-                      f"Roberts as the released code computes its table (every pair, point by point; the "
-                      f"O(L³) the paper times) / MoNACA = {rd / mo:.3g} ({fmt_time(rd)}); with MoNACA's Gram "
-                      f"table (the same selection, what `--method roberts` runs) {rb / mo:.3g} ({fmt_time(rb)}); "
-                      f"paper 3.16", "met (released code's table)" if rd >= 20 * mo else "missed"])
-        else:
-            t.append(["paper case: Roberts ≥ 20× MoNACA", f"Roberts / MoNACA = {rb / mo:.3g} ({fmt_time(rb)}); paper 3.16",
-                      "met" if rb >= 20 * mo else "missed"])
+        rd = paper[ROBERTS_DIRECT].extraction  # the paper's case always times the direct table
+        t.append(["paper case: Roberts ≥ 20× MoNACA",
+                  f"Roberts as the released code computes its table (every pair, point by point; the "
+                  f"O(L³) the paper times) / MoNACA = {rd / mo:.3g} ({fmt_time(rd)}); with MoNACA's Gram "
+                  f"table (the same selection, what `--method roberts` runs) {rb / mo:.3g} ({fmt_time(rb)}); "
+                  f"paper 3.16", "met (released code's table)" if rd >= 20 * mo else "missed"])
         t.append(["(paper case, MoNACA choosing n itself)", f"{fmt_time(p_mo.auto)} = {p_mo.auto / mr:.3g}× Morishima, "
                   f"Roberts / it = {rb / p_mo.auto:.3g}", ""])
         t.append(["(the paper's times: Python in Blender, i9-11900K)",

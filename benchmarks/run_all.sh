@@ -2,9 +2,9 @@
 # Runs every benchmark and writes benchmarks/RESULTS.md (the tables the README's Performance
 # section includes). One command:
 #
-#     bash benchmarks/run_all.sh            # everything (about 10 minutes on 2 cores:
+#     bash benchmarks/run_all.sh            # everything (about a minute on 2 cores:
 #                                           # the 100k-frame and 1-hour cases dominate)
-#     bash benchmarks/run_all.sh --quick    # without the 100k-frame and 1-hour cases
+#     bash benchmarks/run_all.sh --quick    # without the 100k/400k-frame and 1-hour cases
 #
 # Progress goes to stderr; RESULTS.md is replaced only when every benchmark has run (it is
 # written to a temporary file first). Nothing here asserts a time: the targets are printed

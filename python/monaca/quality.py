@@ -42,9 +42,9 @@ divided by H. It is 0 when every frame is drawn (or the motion is linear in time
 drawings); the Roberts baseline is optimal for it per interval by construction.
 
 **Spacing conditions C1/C2 rate** (``c1_rate``, ``c2_rate``, ``spacing_rate``): over the
-intervals with at least one in-between that the MoNACA conversion did not make fast, the
-share whose D per segment satisfies C1 (the
-segment containing the fastest step k_h has the largest D), C2 (D does not increase from
+intervals with at least one in-between that are not fast (the schedule's own fast
+intervals, or those passed as ``fast_intervals``), the share whose D per segment satisfies
+C1 (the segment containing the fastest step k_h has the largest D), C2 (D does not increase from
 that segment toward either key), and both. D is MoNACA's curve-length distance (Algorithm 1,
 :func:`monaca.partition.segment_distances`: the interval's curve type, the pipeline's joint
 weights W_j) of the keys and in-betweens — obake are left out: they are the omission's
@@ -52,8 +52,9 @@ ghosts inside the maximum segment, not spacing. k_h is the pipeline's fastest fr
 interval (the same for every method). Fast intervals are left out (C1/C2 None there): their
 in-betweens decelerate into the omitted span and out of it by design (spec §3.5 (c), the
 tame and tsume around a jump), so D grows from the omission toward a key on purpose, and a
-rate counting them measured the fast-motion technique as a failure of the spacing. NaN when
-no interval is counted.
+rate counting them would measure the fast-motion technique as a failure of the spacing. A
+baseline's schedule has no fast intervals: pass the MoNACA conversion's flags to rate it on
+the same intervals. NaN when no interval is counted.
 
 **Fast spans and the share of drawings in them** (``fast_share``, ``fast_time_share``): a
 source frame is fast when its 3D speed (``analysis["speed"]``, units per second) is at least
@@ -102,7 +103,8 @@ class Quality:
         roberts_error: Roberts' chord error of the drawn frames, divided by H.
         c1_rate, c2_rate, spacing_rate: share of the intervals with in-betweens (fast ones
             left out) whose D satisfies C1, C2, and both (NaN when there is none).
-        c1, c2: per interval (``None`` for an interval without in-betweens).
+        c1, c2: per interval (``None`` for an interval without in-betweens or left out as
+            fast).
         spaced_intervals: the intervals with at least one in-between, fast ones left out (the
             rates' base).
         fast_share: share of the drawings whose source frame is in a fast span.

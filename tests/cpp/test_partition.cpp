@@ -50,7 +50,7 @@ double sum(const std::vector<double>& v) { return std::accumulate(v.begin(), v.e
 
 // Joint j's segment lengths through frames L by curves.hpp (checked against scipy / splines
 // elsewhere): the reference the core's D is compared with.
-std::vector<double> curve_lengths(const Positions2D& p, const std::vector<int>& L, int j, CurveType type) {
+static std::vector<double> curve_lengths(const Positions2D& p, const std::vector<int>& L, int j, CurveType type) {
     std::vector<double> knots;
     std::vector<Vec2> pts;
     for (int f : L) {
@@ -294,7 +294,7 @@ TEST_CASE("the final pass restores C2 when the greedy steps leave it broken") {
     MESSAGE("counts the final pass had to fix: " << fixed_by_pass);
 }
 
-TEST_CASE("dense counts on capture-like motion: C1/C2 or a documented reason, deterministic") {
+TEST_CASE("dense counts on capture-like motion: C1/C2 always, deterministic") {
     // The shape of the shared clips' hard cases (issue 4): a 60 fps capture resampled to
     // 120 fps (frame steps in equal pairs), small jitter, a speed that rises and falls, and
     // ends that slow almost to rest; counts up to koma 1 at 24 fps (about N/5), where the final
@@ -332,14 +332,15 @@ TEST_CASE("dense counts on capture-like motion: C1/C2 or a documented reason, de
             bool c1 = false, c2 = false;
             CHECK(spacing_conditions(r.distances, r.fastest_segment, &c1, &c2) == (r.c1 && r.c2));
             CHECK((r.c1 && r.c2) == (r.infeasible == Infeasibility::None));
-            if (r.infeasible == Infeasibility::NotFound) {
-                ++not_found;
-                CHECK(static_cast<double>(N) / (r.count + 1) < 8.0);  // as the mocap test
-            }
+            // The guarantee, as the mocap test asserts it: never NotFound (n < N − 1 here).
+            if (r.infeasible == Infeasibility::NotFound) ++not_found;
             if (r.fallback) ++fallback;
         }
-        MESSAGE(std::string(to_string(type)) << ": " << fallback << " of " << top << " counts needed a constructive phase, "
-                                << not_found << " not found");
+        CAPTURE(to_string(type));
+        CHECK(not_found == 0);
+        // The motion does exercise the constructive phases (measured: 10, 11 and 17 of the 29
+        // counts for natural cubic, Catmull-Rom and linear).
+        CHECK(fallback > 0);
     }
 }
 

@@ -305,7 +305,7 @@ TEST_CASE("Eq. (1): merged ranges give exactly the view of the whole range") {
 
 // Eq. (1) by its definition with the documented tie rule, in long double: every
 // candidate's score, then the earliest frame within 1e-12 of the total weight of the best.
-Vec3 brute_force_view(const ViewAnalysis& a, const std::vector<double>& speed, FrameRange r) {
+static Vec3 brute_force_view(const ViewAnalysis& a, const std::vector<double>& speed, FrameRange r) {
     bool moving = false;
     for (int k = r.first; k <= r.last; ++k) {
         const PoseTriangle& t = a.triangles[static_cast<std::size_t>(k)];

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import monaca
@@ -13,6 +14,9 @@ def test_schedule_round_trip(mocap_clip: Path, tmp_path: Path) -> None:
     r = monaca.convert(monaca.read_bvh(str(mocap_clip)), **{"cuts.min_duration": 0.5})
     text = r.schedule.to_json()
     assert text == _core.normalize_schedule(text, "<again>")
+    # to_json hands back the text the schedule was read from; the field-by-field path (what
+    # a schedule built or edited in Python writes) must give the same text.
+    assert _core.normalize_schedule(json.dumps(r.schedule.to_dict()), "<fields>") == text
     path = tmp_path / "s.json"
     monaca.write_schedule(r.schedule, str(path))
     back = monaca.read_schedule(str(path))
