@@ -6,6 +6,8 @@ option(MONACA_BUILD_PYTHON "Build the pybind11 module monaca._core" OFF)
 option(MONACA_BUILD_EXAMPLES "Build the C++ example programs" ON)
 option(MONACA_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(MONACA_BUILD_FUZZERS "Build the libFuzzer targets under fuzz/ (clang only)" OFF)
+option(MONACA_SCALAR "Compile the portable fallbacks instead of the SIMD paths (SSE2) and the
+  compiler's 128-bit integer, so CI builds and tests them (scripts/sanitize.sh)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -33,6 +35,12 @@ target_link_libraries(monaca PUBLIC glm::glm Threads::Threads)
 # GLM's experimental extensions (gtx) are used for quaternion helpers.
 target_compile_definitions(monaca PUBLIC GLM_ENABLE_EXPERIMENTAL GLM_FORCE_CTOR_INIT)
 target_compile_options(monaca PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)
+if(MONACA_SCALAR)
+  target_compile_definitions(monaca PRIVATE MONACA_NO_SIMD MONACA_PORTABLE_INT128)
+endif()
+# The core never reads errno; without it GCC and Clang vectorize loops over std::sqrt (the
+# in-between solver's surrogate tables).
+target_compile_options(monaca PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
 
 if(MONACA_BUILD_PYTHON)
   find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)

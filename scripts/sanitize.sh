@@ -2,7 +2,9 @@
 # The whole C++ test suite under AddressSanitizer + UndefinedBehaviorSanitizer (issue 10).
 # Configures build/asan with -DMONACA_SANITIZE=ON (clang-14 when it is installed, else the
 # system gcc), builds monaca_tests, runs every cpp.* test with leak detection on, and exits
-# non-zero on any failure or sanitizer report.
+# non-zero on any failure or sanitizer report. The build takes the portable fallbacks
+# (-DMONACA_SCALAR=ON: no SSE2 paths, two-word 128-bit sums), so CI compiles and tests them;
+# scripts/test.sh tests the SIMD paths.
 #   scripts/sanitize.sh            MONACA_JOBS=N sets the build parallelism (default 2)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,7 +30,7 @@ build=build/asan
 # -O1: the sanitizers' usual level; it keeps the instrumented build and the run short.
 # No -DNDEBUG: assertions (GLM's index checks among them) stay on.
 CC=$cc CXX=$cxx cmake -S . -B "$build" "${generator[@]}" \
-  -DMONACA_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DMONACA_SANITIZE=ON -DMONACA_SCALAR=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DMONACA_BUILD_TESTS=ON -DMONACA_BUILD_EXAMPLES=OFF -DMONACA_BUILD_PYTHON=OFF >/dev/null
 echo "sanitize: building monaca_tests with $cxx (ASan + UBSan)"

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#if defined(__SSE2__) || defined(_M_X64)
+#if (defined(__SSE2__) || defined(_M_X64)) && !defined(MONACA_NO_SIMD)
 #include <emmintrin.h>
 #endif
 #include <limits>
@@ -102,7 +102,7 @@ inline double exp_bounded(double x) {
     return p * scale;
 }
 
-#if defined(__SSE2__) || defined(_M_X64)
+#if (defined(__SSE2__) || defined(_M_X64)) && !defined(MONACA_NO_SIMD)
 // 1 / (1 + e^((mean − d)·scale)) for two d at once: exp_bounded's operations lane by lane
 // (SSE2 has every one of them), so the values are the scalar loop's (to the bit where the
 // compiler does not fuse multiply-adds, as in the default x86-64 build).
@@ -144,7 +144,7 @@ double frame_speed(const double* row, int J, double fps) {
     for (int j0 = 0; j0 < J; j0 += kBlock) {
         const int len = std::min(kBlock, J - j0);
         int i = 0;
-#if defined(__SSE2__) || defined(_M_X64)
+#if (defined(__SSE2__) || defined(_M_X64)) && !defined(MONACA_NO_SIMD)
         for (; i + 2 <= len; i += 2) _mm_storeu_pd(w + i, sigmoid2(_mm_loadu_pd(row + j0 + i), mean, scale));
 #endif
         for (; i < len; ++i) w[i] = 1.0 / (1.0 + exp_bounded((mean - row[j0 + i]) * scale));
