@@ -1,7 +1,11 @@
 // In-between selection (spec §3.4–3.5): arrays in, results out; the algorithms are in
-// cpp/src/partition.cpp. Positions cross as (frames, joints, 2) float64 arrays.
+// cpp/src/distance.cpp (Algorithm 1), partition.cpp and placement.cpp (the solver) and
+// inbetween_count.cpp (the automatic count). Positions cross as (frames, joints, 2) float64 arrays.
 #include "bindings.hpp"
 
+#include "monaca/distance.hpp"
+#include "monaca/fast_motion.hpp"
+#include "monaca/inbetween_count.hpp"
 #include "monaca/partition.hpp"
 
 #include <string>
@@ -66,13 +70,17 @@ void bind_partition(py::module_& m) {
         .def_readonly("still", &InbetweenResult::still)
         .def_readonly("c1", &InbetweenResult::c1)
         .def_readonly("c2", &InbetweenResult::c2)
-        .def_property_readonly("infeasible", [](const InbetweenResult& r) { return std::string(to_string(r.infeasible)); })
-        .def_readonly("final_moves", &InbetweenResult::final_moves)
-        .def_readonly("final_shift", &InbetweenResult::final_shift)
-        .def_readonly("fallback", &InbetweenResult::fallback)
+        .def_readonly("requested", &InbetweenResult::requested)
+        .def_property_readonly("relaxation", [](const InbetweenResult& r) { return std::string(to_string(r.relaxation)); })
+        .def_readonly("adjacent_ratio", &InbetweenResult::adjacent_ratio)
+        .def_readonly("ratio_ok", &InbetweenResult::ratio_ok)
+        .def_readonly("stepped_error", &InbetweenResult::stepped_error)
         .def_readonly("even_spread", &InbetweenResult::even_spread)
         .def_readonly("even_ok", &InbetweenResult::even_ok)
-        .def_readonly("even_resolution", &InbetweenResult::even_resolution)
+        .def_readonly("passes", &InbetweenResult::passes)
+        .def_readonly("margin", &InbetweenResult::margin)
+        .def_readonly("grid", &InbetweenResult::grid)
+        .def_readonly("band", &InbetweenResult::band)
         .def_readonly("dtw_error", &InbetweenResult::dtw_error)
         .def_readonly("cap_hit", &InbetweenResult::cap_hit);
 
@@ -147,15 +155,55 @@ void bind_partition(py::module_& m) {
         return partition_tsume(p, count, s, w, fastest);
     }, py::arg("interval"), py::arg("count"), py::arg("settings"), py::arg("weights") = py::none(),
           py::arg("fastest") = -1);
-    m.def("partition_tsume_sequence", [](const py::object& interval, int max_count,
-                                         const InbetweenSettings& s, const py::object& weights,
-                                         int fastest) {
+    m.def("measure_inbetweens", [](const py::object& interval, const std::vector<int>& frames,
+                                   const InbetweenSettings& s, const py::object& weights, int fastest) {
         const Positions2D p = positions(interval, "interval");
         const std::vector<double> w = doubles(weights, "weights");
         py::gil_scoped_release release;
-        return partition_tsume_sequence(p, max_count, s, w, fastest);
+        return measure_inbetweens(p, frames, s, w, fastest);
+    }, py::arg("interval"), py::arg("frames"), py::arg("settings"), py::arg("weights") = py::none(),
+          py::arg("fastest") = -1);
+    m.def("count_inbetweens", [](const py::object& interval, int max_count, const InbetweenSettings& s,
+                                 const py::object& weights, int fastest) {
+        const Positions2D p = positions(interval, "interval");
+        const std::vector<double> w = doubles(weights, "weights");
+        InbetweenCount c;
+        {
+            py::gil_scoped_release release;
+            c = count_inbetweens(p, max_count, s, w, fastest);
+        }
+        return py::make_tuple(c.count, c.dtw_error, c.cap_hit, c.still);
     }, py::arg("interval"), py::arg("max_count"), py::arg("settings"), py::arg("weights") = py::none(),
           py::arg("fastest") = -1);
+    m.def("apply_fast_motion", [](const py::object& interval, int count, double omission, int obake,
+                                  const InbetweenSettings& s, const py::object& weights, int fastest) {
+        const Positions2D p = positions(interval, "interval");
+        const std::vector<double> w = doubles(weights, "weights");
+        FastMotionSettings fs;
+        fs.omission = omission;
+        fs.obake = obake;
+        FastMotionResult r;
+        {
+            py::gil_scoped_release release;
+            r = apply_fast_motion(p, count, fs, s, w, fastest);
+        }
+        py::dict d;
+        d["frames"] = ints_to_numpy(r.frames);
+        d["distances"] = doubles_to_numpy(r.distances);
+        d["omitted"] = py::make_tuple(r.omitted.first, r.omitted.last);
+        d["omitted_segment"] = r.omitted_segment;
+        d["obake"] = ints_to_numpy(r.obake);
+        d["omitted_share"] = r.omitted_share;
+        d["count"] = r.count;
+        d["requested"] = r.requested;
+        d["relaxation"] = std::string(to_string(r.relaxation));
+        d["conditions"] = r.conditions;
+        d["applied"] = r.applied;
+        d["passes"] = r.passes;
+        return d;
+    }, py::arg("interval"), py::arg("count"), py::arg("omission"), py::arg("obake"), py::arg("settings"),
+          py::arg("weights") = py::none(), py::arg("fastest") = -1);
+    m.def("adjacent_ratio", [](const std::vector<double>& d) { return adjacent_ratio(d); }, py::arg("distances"));
     m.def("partition_even", [](const py::object& interval, int count, const InbetweenSettings& s,
                                const py::object& weights, int fastest) {
         const Positions2D p = positions(interval, "interval");

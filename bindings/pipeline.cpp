@@ -66,9 +66,15 @@ py::dict analysis_dict(Analysis& an) {
         rd["still"] = r.still;
         rd["c1"] = r.c1;
         rd["c2"] = r.c2;
-        rd["infeasible"] = to_string(r.infeasible);
-        rd["final_moves"] = r.final_moves;
-        rd["fallback"] = r.fallback;
+        rd["requested"] = r.requested;
+        rd["relaxation"] = to_string(r.relaxation);
+        rd["adjacent_ratio"] = r.adjacent_ratio;
+        rd["ratio_ok"] = r.ratio_ok;
+        rd["stepped_error"] = r.stepped_error;
+        rd["passes"] = r.passes;
+        rd["margin"] = r.margin;
+        rd["grid"] = r.grid;
+        rd["band"] = r.band;
         rd["dtw_error"] = r.dtw_error;
         rd["cap_hit"] = r.cap_hit;
         ibs.append(rd);
@@ -86,7 +92,12 @@ py::dict analysis_dict(Analysis& an) {
         fd["omitted"] = py::make_tuple(f.omitted.first, f.omitted.last);
         fd["omitted_segment"] = f.omitted_segment;
         fd["omitted_share"] = f.omitted_share;
-        fd["share_reached"] = f.share_reached;
+        fd["count"] = f.count;
+        fd["requested"] = f.requested;
+        fd["relaxation"] = to_string(f.relaxation);
+        fd["conditions"] = f.conditions;
+        fd["passes"] = f.passes;
+        fd["margin"] = f.margin;
         fd["obake"] = f.obake;
         fms.append(fd);
     }

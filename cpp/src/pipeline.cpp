@@ -4,6 +4,7 @@
 #include "monaca/bvh.hpp"
 #include "monaca/error.hpp"
 #include "monaca/fast_motion.hpp"
+#include "monaca/inbetween_count.hpp"
 #include "monaca/timing.hpp"
 #include "monaca/view.hpp"
 #include "parallel.hpp"
@@ -54,6 +55,7 @@ struct IntervalJob {
     FastMotionSettings fast_motion;
     bool fast = false;
     int max_count = 0;
+    int reserved = 0;  // slots kept for a fast interval's obake
 };
 
 }  // namespace
@@ -250,12 +252,13 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
         t.koma = koma;
         t.hold = hold;
         t.obake_hold = obake_hold;
-        jobs[u] = IntervalJob{is, fs, fast, max_count};
+        jobs[u] = IntervalJob{is, fs, fast, max_count, std::min(reserved, std::max(0, N - 1 - max_count))};
     }
     // The intervals' in-betweens are independent of each other once the cameras, the joint
     // weighting and the slots are fixed, and they are most of a conversion's cost (§5.1–5.3
     // per interval): they run on `threads` workers, each taking the next interval, and every
     // result lands in its interval's place, so the output does not depend on the count.
+    std::vector<char> not_fast(static_cast<std::size_t>(K), 0);  // fast, but F1–F3 out of reach
     detail::parallel_for(K, threads, [&](int i) {
         const std::size_t u = static_cast<std::size_t>(i);
         const IntervalJob& job = jobs[u];
@@ -265,36 +268,67 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
         std::copy(an.interval_ends.frame(i), an.interval_ends.frame(i) + sub.num_joints, sub.frame(N));
         const std::vector<double> w = joint_weights(sub, weighting);
         an.weights[u] = w;
-        InbetweenResult r = choose_inbetweens(sub, job.max_count, job.inbetweens, w);
-        iv.count_capped = r.cap_hit && job.inbetweens.count < 0;
-        if (settings.method != Method::Monaca) {
-            // Baselines (spec §4): the same key poses, the same in-between count per interval
-            // (MoNACA's, automatic or fixed) and the same timing model; only which frames differ.
-            // Morishima and Roberts measure poses in 3D world space, as their papers do.
-            const PoseView poses = pose_view(an.world);
-            if (settings.method == Method::Ds) {
-                iv.inbetweens = downsample_frames(a, b, r.count);
-                iv.spacing = "ds";
-            } else if (settings.method == Method::Morishima) {
-                iv.inbetweens = morishima_inbetweens(poses, a, b, r.count).inbetweens();
-                iv.spacing = "morishima";
-            } else {
-                iv.inbetweens = roberts_inbetweens(poses, a, b, r.count, RobertsOptions{}).inbetweens();
-                iv.spacing = "roberts";
-            }
-            an.inbetweens[u] = std::move(r);
-        } else {
-            iv.spacing = to_string(job.inbetweens.spacing);
-            for (int f : r.inbetweens()) iv.inbetweens.push_back(a + f);
-            if (job.fast && N >= 2) {
-                const FastMotionResult fm = apply_fast_motion(sub, r.count, job.fast_motion, job.inbetweens, w, &r);
+        const int kh = fastest_frame(sub);
+        const auto local = [&](const std::vector<int>& inbetweens) {
+            std::vector<int> frames{0};
+            for (int f : inbetweens) frames.push_back(f - a);
+            frames.push_back(N);
+            return frames;
+        };
+        if (settings.method == Method::Monaca && job.fast) {
+            const InbetweenCount c = count_inbetweens(sub, job.max_count, job.inbetweens, w, kh);
+            FastMotionResult fm = apply_fast_motion(sub, c.count, job.fast_motion, job.inbetweens, w, kh);
+            iv.count_capped = c.cap_hit && job.inbetweens.count < 0;
+            if (fm.applied) {
+                iv.spacing = to_string(job.inbetweens.spacing);
                 iv.fast = true;
-                iv.inbetweens.clear();
                 for (std::size_t k = 1; k + 1 < fm.frames.size(); ++k) iv.inbetweens.push_back(a + fm.frames[k]);
                 iv.omitted = FrameRange{a + fm.omitted.first, a + fm.omitted.last};
                 for (int f : fm.obake) iv.obake.push_back(a + f);
-                an.fast_motion[u] = fm;
+                iv.requested = fm.requested;
+                iv.relaxation = to_string(fm.relaxation);
+                InbetweenResult r = measure_inbetweens(sub, fm.frames, job.inbetweens, w, kh);
+                r.dtw_error = c.dtw_error;
+                r.cap_hit = c.cap_hit;
+                r.requested = fm.requested;
+                r.relaxation = fm.relaxation;
+                an.inbetweens[u] = std::move(r);
+                an.fast_motion[u] = std::move(fm);
+            } else {
+                not_fast[u] = 1;
             }
+        }
+        if (settings.method == Method::Monaca && !iv.fast) {
+            // A fast interval the fast rule could not place keeps no slot for an obake.
+            const int slots = job.max_count + (job.fast ? job.reserved : 0);
+            InbetweenResult r = choose_inbetweens(sub, slots, job.inbetweens, w, kh);
+            iv.count_capped = r.cap_hit && job.inbetweens.count < 0;
+            iv.spacing = to_string(job.inbetweens.spacing);
+            for (int f : r.inbetweens()) iv.inbetweens.push_back(a + f);
+            iv.requested = r.requested;
+            iv.relaxation = to_string(r.relaxation);
+            an.inbetweens[u] = std::move(r);
+        } else if (settings.method != Method::Monaca) {
+            // Baselines (spec §4) take MoNACA's count, the same key poses and timing; only
+            // which frames differ. Morishima and Roberts measure poses in 3D world space, as
+            // their papers do.
+            const InbetweenCount c = count_inbetweens(sub, job.max_count, job.inbetweens, w, kh);
+            iv.count_capped = c.cap_hit && job.inbetweens.count < 0;
+            const PoseView poses = pose_view(an.world);
+            if (settings.method == Method::Ds) {
+                iv.inbetweens = downsample_frames(a, b, c.count);
+                iv.spacing = "ds";
+            } else if (settings.method == Method::Morishima) {
+                iv.inbetweens = morishima_inbetweens(poses, a, b, c.count).inbetweens();
+                iv.spacing = "morishima";
+            } else {
+                iv.inbetweens = roberts_inbetweens(poses, a, b, c.count, RobertsOptions{}).inbetweens();
+                iv.spacing = "roberts";
+            }
+            iv.requested = c.count;
+            InbetweenResult r = measure_inbetweens(sub, local(iv.inbetweens), job.inbetweens, w, kh);
+            r.dtw_error = c.dtw_error;
+            r.cap_hit = c.cap_hit;
             an.inbetweens[u] = std::move(r);
         }
         IntervalTiming& t = timing[u];
@@ -302,6 +336,13 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
         t.obake = iv.obake;
     });
     lap("in-betweens");
+    for (int i = 0; i < K; ++i)
+        if (not_fast[static_cast<std::size_t>(i)]) {
+            an.fast[static_cast<std::size_t>(i)] = false;
+            sch.notices.push_back("interval " + std::to_string(i) +
+                                  " is fast, but no span around its fastest frame reaches the omission share " +
+                                  "(fast.omission) on the drawn curves; drawn as an ordinary interval");
+        }
     {
         std::string capped;
         for (int i = 0; i < K; ++i)

@@ -206,6 +206,8 @@ Json schedule_to_json(const Schedule& s) {
         o.set("curve", iv.curve);
         o.set("hold", iv.hold);
         o.set("count_capped", iv.count_capped);
+        o.set("requested", iv.requested);
+        o.set("relaxation", iv.relaxation);
         ivs.push_back(o);
     }
     j.set("intervals", ivs);
@@ -275,6 +277,8 @@ Schedule schedule_from_json(const Json& j, const std::string& file) {
         if (ivs[i].find("curve")) iv.curve = r.string(ivs[i], "curve", p);
         if (ivs[i].find("hold")) iv.hold = r.string(ivs[i], "hold", p);
         if (ivs[i].find("count_capped")) iv.count_capped = r.boolean(ivs[i], "count_capped", p);
+        iv.requested = ivs[i].find("requested") ? r.integer(ivs[i], "requested", p) : static_cast<int>(iv.inbetweens.size());
+        if (ivs[i].find("relaxation")) iv.relaxation = r.string(ivs[i], "relaxation", p);
         s.intervals.push_back(iv);
     }
     const Json::Array& ds = r.array(j, "drawings", "");

@@ -1,70 +1,40 @@
 """In-between selection inside a key interval (spec §3.4–3.5; paper §5.1–5.2, Algorithms 1
-and 2, Eq. (2), Figure 2). All the work is done by the C++ core (``cpp/src/partition.cpp``).
+and 2, Eq. (2), Figure 2). All the work is done by the C++ core: ``distance.cpp``
+(Algorithm 1), ``placement.cpp`` and ``partition.cpp`` (the solver), ``inbetween_count.cpp``
+(the automatic count); their headers state the same readings.
 
 Everything works on ONE key interval: an ``(N + 1, J, 2)`` array of the interval's projected
 joint positions (frames 0..N, local numbers; frames 0 and N are the key poses), in units of
 the character height H. Frame numbers in and out are local.
 
-Readings of the paper (each a decision; the C++ header ``monaca/partition.hpp`` says the
-same):
+Readings of the paper (each a decision):
 
 * **Speed and k_h.** The 2D speed at frame k is the distance moved from frame k − 1 (paper
   §4.1), weighted over joints by the per-frame sigmoid of spec §3.1 (unfiltered). k_h is the
   frame in [1, N] of maximum speed and names the *step* k_h − 1 → k_h, so "the segment
-  containing k_h" is the one segment with ``L[s] < k_h <= L[s+1]`` — never ambiguous, even
-  when k_h is itself a chosen frame. Callers with a low-passed speed pass ``fastest``.
+  containing k_h" is the one segment with ``L[s] < k_h <= L[s+1]``.
 * **Algorithm 1.** Each joint's curve (``"natural_cubic"``, ``"catmull_rom"``, ``"linear"``,
-  as :class:`monaca.Curve`) through the chosen frames gives segment lengths ℓ_j(s);
-  R_j = ℓ_j / Σ ℓ_j; ``D = Σ_j W_j R_j / Σ_j W_j`` (sums to 1). Lengths by Gauss–Legendre
-  panels bisected until two levels agree to 1e-10 (agrees with
-  :meth:`monaca.Curve.segment_length` to ~1e-9). A joint with ``W_j = 0`` or whose points at the chosen frames coincide is
-  left out; if every joint is, D is uniform.
+  as :class:`monaca.Curve`, the same cubics) through the chosen frames gives segment lengths
+  ℓ_j(s); R_j = ℓ_j / Σ ℓ_j; ``D = Σ_j W_j R_j / Σ_j W_j`` (sums to 1). A joint with
+  ``W_j = 0`` or whose points at the chosen frames coincide is left out; if every joint is,
+  D is uniform.
 * **Joint weights** ``W_j = A_j ** (1 - H_j)``: H_j is the normalized Shannon entropy of the
   joint's per-frame 2D speeds over the whole clip, taken as a probability distribution over
-  frames (``p_k = d_k / Σ d``, ``H = -Σ p ln p / ln(F - 1)``; no histogram); A_j is the
-  joint's raw 2D path in the interval over its mean per interval. See :func:`joint_weighting`.
-* **Algorithm 2 (tsume).** n = 1: the candidate at k_h moves into the longer segment ("in the
-  direction that swaps their order", §5.2) to where its share of the two new distances
-  crosses the inverse ratio 1/d_p : 1/d_q, found by bisection (the share grows with the
-  candidate's frame), and the frame of the two around the crossing that is closer to it is
-  chosen. n >= 2 starts from the result for n − 1 (final pass included): a candidate at k_h
-  (nearest free frame below, then above, if taken); the shorter half becomes the maximum
-  segment (the inverse ratio swaps the order, as for n = 1), sliding the candidate one frame
-  if needed so that it contains step k_h; its ends are pushed outward while it is not the
-  largest ("secure"); it is widened one frame at a time, the end with the smaller curvature
-  first, while the error of its share to the inverse ratio falls (the move that does not
-  reduce it is undone, unlike the pseudo-code's loop); then every other point, from the
-  maximum outward alternating sides, goes to the Eq. (2) argmax of weighted linear distances
-  to its neighbours among the frames scoring above its own that keep the spacing "not
-  extreme" (local C2 and adjacent ratios ≤ ``max_adjacent_ratio``); when none does, it stays,
-  or walks one frame at a time to where the local order breaks less.
-* **Final pass (guarantee).** V = the total C2 violation (C2 implies C1). The searches
-  compare an estimate of D (single precision, fixed panels; within about 1e-5 in the
-  median), every
-  reported D and the verdict are the true D. Phase 1 is a descent: for each violated pair, push their shared boundary toward the key,
-  or shift the whole block of chosen frames between the pair and the maximum segment by one
-  frame (one frame passes between the maximum and the pair: the moves "shifting several
-  boundaries at once"); when none lowers V, every chosen frame's ±1 push and the block
-  shifts to the maximum or to a key are tried; the best move is taken. If V stays above 0, a
-  dynamic program places the frames so that an additive surrogate of D (per-step weighted
-  raw path) is exactly unimodal at k_h's segment — preferring segments of ≥ 3 frames and a
-  5% margin — the descent runs from there, and the surrogate is rescaled to the true D per
-  segment for up to 6 rounds; then a chord surrogate the same way (2b), a program over
-  each knot's ±2 frames on measured single-knot moves (2c), and an exact program on a
-  four-knot model of D (segment s from knots s − 1 … s + 2 with the per-joint totals
-  frozen; ±2 then ±3 frames, rebuilt around each placement found) from the best placement
-  and from those 2a and 2b built (2d); where that fails, 2d's walk again with windows of
-  ±4 … ±6 frames and, for the natural spline, far knots that follow their neighbours (2e).
-  Every descent takes at most N·(n + 1) moves and phases 2d and 2e have fixed budgets of
-  model evaluations. ``infeasible``: ``"none"`` (C1 and C2 hold), ``"no_freedom"`` (n = N −
-  1: every frame is chosen, D is the motion's) or ``"not_found"`` (search exhausted; on the
-  shared clips never, in 1753 cases per curve: the mocap test asserts it).
-* **Even spacing (kin-tou-wari).** Equal quantiles of the raw-path surrogate, corrected five
-  times by the true D, then polished by one-frame moves (single boundaries, then blocks);
-  ``even_ok`` says whether ``max D <= (1 + even_tolerance) min D`` and ``even_resolution``
-  (ρ) how far whole frames allow it: ``max/min <= (1 + ρ)/(1 − ρ)`` is all they guarantee.
+  frames; A_j is the joint's raw 2D path in the interval over its mean per interval.
+* **The solver (tsume-wari).** Among the placements whose D meets C1 (the segment
+  containing k_h is the largest), C2 (D does not grow toward either key) and Eq. (2)'s
+  "not extreme" bound (adjacent D within ``max_adjacent_ratio``), the one of least stepped
+  reconstruction error (every frame shown by the nearer drawing of its segment). Solved by an
+  exact dynamic programme over a surrogate of D additive over segments (the chord, or for the
+  natural cubic the spline segment under a calibrating spline's curvature), checked on the
+  exact D, recalibrated and given margins when the check fails; when no placement of n
+  in-betweens passes, fewer are placed and ``relaxation`` says why. This replaces the greedy
+  Algorithm 2 and its repair passes (spec §3.5 "Solver").
+* **Even spacing (kin-tou-wari).** The same programme minimizing Σ D² (equal D);
+  ``even_ok`` says whether ``max D <= (1 + even_tolerance) min D``.
 * **Automatic count.** A still interval (every joint's path ≤ ``still_threshold``) gets 0;
-  otherwise n = 1, 2, … until :func:`rebuild_error` ≤ ``dtw_threshold``, capped by the
+  otherwise the smallest n whose :func:`rebuild_error` is at most ``dtw_threshold``, from one
+  pass of the programme over every count (doubling, then bisection on n), capped by the
   caller's slots and by N − 1 (``cap_hit``). The error is the DTW distance between the
   original trajectories and the rebuilt curves sampled at every frame, divided by
   ``sqrt((N + 1) J)``: an RMS joint distance in units of H.
@@ -80,7 +50,8 @@ import numpy as np
 from . import _core
 
 SPACINGS = ("tsume", "even")
-INFEASIBILITY = ("none", "no_freedom", "not_found")
+#: Why a result has fewer in-betweens than asked (``InbetweenResult.relaxation``).
+RELAXATIONS = ("none", "fewer", "budget", "free_allocation")
 
 
 @dataclass
@@ -89,7 +60,8 @@ class InbetweenSettings:
     ``inbetweens.<field>`` and its range).
 
     Attributes:
-        curve: ``"natural_cubic"`` (default), ``"catmull_rom"`` or ``"linear"``.
+        curve: ``"catmull_rom"`` (default, as the conversion's), ``"natural_cubic"`` or
+            ``"linear"``.
         spacing: ``"tsume"`` (default) or ``"even"``.
         count: in-betweens per interval, −1 = automatic by DTW. Range [−1, 100000]; a fixed
             count above N − 1 is an error.
@@ -104,7 +76,7 @@ class InbetweenSettings:
             [0.001, 1], default 0.1.
     """
 
-    curve: str = "natural_cubic"
+    curve: str = "catmull_rom"
     spacing: str = "tsume"
     count: int = -1
     dtw_threshold: float = 0.005
@@ -135,19 +107,18 @@ class InbetweenResult:
         distances: D per segment (sums to 1).
         fastest_frame: k_h in [1, N] (the step k_h − 1 → k_h).
         fastest_segment: index of the segment containing k_h.
-        count: n.
         spacing: ``"tsume"`` or ``"even"``.
         still: the interval is still (D uniform, frames evenly spaced).
+        count: n, the in-betweens placed; requested: the count asked (fixed, or the automatic
+            count's choice); relaxation: why fewer (:data:`RELAXATIONS`).
         c1, c2: the spacing conditions on ``distances``.
-        infeasible: ``"none"``, ``"no_freedom"`` (n = N − 1) or ``"not_found"`` (tsume only).
-        final_moves: accepted moves of the final pass (0 when Algorithm 2 already met C1/C2).
-        final_shift: Σ |frame moved| between Algorithm 2's output and the final one.
-        fallback: the final pass needed its constructive dynamic program.
-        even_spread: max D / min D − 1 (even mode).
-        even_ok: ``even_spread <= even_tolerance`` (even mode).
-        even_resolution: ρ, the largest change of a segment's D when one chosen frame moves
-            one frame, relative to the mean D; whole frames guarantee no better than
-            ``max/min <= (1 + ρ)/(1 − ρ)``, so 10% is reachable only where ρ is small.
+        adjacent_ratio: the largest ratio of adjacent segments' D; ratio_ok: within
+            ``max_adjacent_ratio``.
+        stepped_error: RMS of the stepped reconstruction error the solver minimizes (units of H).
+        even_spread: max D / min D − 1; even_ok: within ``even_tolerance``.
+        passes, margin, grid, band: the solver's programme passes, the margin of the accepted
+            one, and its resolution (candidates every ``grid`` frames, segments of at most
+            ``band`` frames; 1 and N = exact over every placement).
         dtw_error: the RMS DTW error of ``frames`` (automatic count of :func:`choose_inbetweens`;
             NaN otherwise).
         cap_hit: the slots or N − 1 stopped the count before the threshold was reached (or a
@@ -160,17 +131,21 @@ class InbetweenResult:
     fastest_frame: int
     fastest_segment: int
     count: int
+    requested: int
+    relaxation: str
     spacing: str
     still: bool
     c1: bool
     c2: bool
-    infeasible: str
-    final_moves: int
-    final_shift: int
-    fallback: bool
+    adjacent_ratio: float
+    ratio_ok: bool
+    stepped_error: float
     even_spread: float
     even_ok: bool
-    even_resolution: float
+    passes: int
+    margin: float
+    grid: int
+    band: int
     dtw_error: float
     cap_hit: bool
 
@@ -266,9 +241,14 @@ def spacing_conditions(distances, segment: int) -> Tuple[bool, bool]:
     return bool(c1), bool(c2)
 
 
+def adjacent_ratio(distances) -> float:
+    """Eq. (2)'s "not extreme" measure: the largest ratio of adjacent segments' D."""
+    return float(_core.adjacent_ratio([float(d) for d in distances]))
+
+
 def partition_tsume(interval, count: int, settings: Optional[InbetweenSettings] = None, *,
                     weights=None, fastest: Optional[int] = None) -> InbetweenResult:
-    """Algorithm 2 (tsume-wari) with ``count`` in-betweens, then the final pass.
+    """Tsume-wari with ``count`` in-betweens (see the module docstring).
 
     Raises:
         SettingsError: ``count`` outside [0, N − 1] (``inbetweens.count``), bad settings,
@@ -279,21 +259,31 @@ def partition_tsume(interval, count: int, settings: Optional[InbetweenSettings] 
     return InbetweenResult._from_core(r)
 
 
-def partition_tsume_sequence(interval, max_count: int, settings: Optional[InbetweenSettings] = None, *,
-                             weights=None, fastest: Optional[int] = None) -> List[InbetweenResult]:
-    """Results for n = 1..``max_count`` (element i has n = i + 1), computed in one recursion:
-    PARTITION(n) builds on the result for n − 1."""
-    rs = _core.partition_tsume_sequence(_positions(interval, "interval"), int(max_count), _settings(settings),
-                                        _weights(weights), -1 if fastest is None else int(fastest))
-    return [InbetweenResult._from_core(r) for r in rs]
-
-
 def partition_even(interval, count: int, settings: Optional[InbetweenSettings] = None, *,
                    weights=None, fastest: Optional[int] = None) -> InbetweenResult:
     """Even spacing (kin-tou-wari) with ``count`` in-betweens."""
     r = _core.partition_even(_positions(interval, "interval"), int(count), _settings(settings),
                              _weights(weights), -1 if fastest is None else int(fastest))
     return InbetweenResult._from_core(r)
+
+
+def measure_inbetweens(interval, frames: Sequence[int], settings: Optional[InbetweenSettings] = None, *,
+                       weights=None, fastest: Optional[int] = None) -> InbetweenResult:
+    """The result fields (D, C1/C2, adjacent ratio, stepped error) of a given placement
+    ``frames`` (local, ``0 … N``, strictly increasing), e.g. a baseline's."""
+    r = _core.measure_inbetweens(_positions(interval, "interval"), [int(f) for f in frames], _settings(settings),
+                                 _weights(weights), -1 if fastest is None else int(fastest))
+    return InbetweenResult._from_core(r)
+
+
+def count_inbetweens(interval, max_count: Optional[int] = None, settings: Optional[InbetweenSettings] = None, *,
+                     weights=None, fastest: Optional[int] = None) -> Tuple[int, float, bool, bool]:
+    """The count :func:`choose_inbetweens` would choose, without placing it:
+    ``(count, dtw_error, cap_hit, still)``."""
+    c, e, cap, still = _core.count_inbetweens(_positions(interval, "interval"),
+                                              -1 if max_count is None else int(max_count), _settings(settings),
+                                              _weights(weights), -1 if fastest is None else int(fastest))
+    return int(c), float(e), bool(cap), bool(still)
 
 
 def choose_inbetweens(interval, max_count: Optional[int] = None, settings: Optional[InbetweenSettings] = None, *,
@@ -310,7 +300,7 @@ __all__ = [
     "InbetweenSettings",
     "InbetweenResult",
     "SPACINGS",
-    "INFEASIBILITY",
+    "RELAXATIONS",
     "joint_entropy",
     "joint_weighting",
     "joint_weights",
@@ -320,8 +310,10 @@ __all__ = [
     "rebuild_trajectories",
     "rebuild_error",
     "spacing_conditions",
+    "adjacent_ratio",
     "partition_tsume",
-    "partition_tsume_sequence",
     "partition_even",
+    "measure_inbetweens",
+    "count_inbetweens",
     "choose_inbetweens",
 ]

@@ -56,6 +56,15 @@ rate counting them would measure the fast-motion technique as a failure of the s
 baseline's schedule has no fast intervals: pass the MoNACA conversion's flags to rate it on
 the same intervals. NaN when no interval is counted.
 
+**Screen jumps** (``jump_rate``, ``jumps``): over the same intervals as the C1/C2 rate but
+those with at least two in-betweens, the share whose drawings (keys and in-betweens) make a
+jump: two consecutive screen displacements differ by more than 5×, where a displacement is
+the mean 2D distance (``interval_projection``, units of H) the ten main joints of Figure 2
+(:data:`monaca.plots.MAIN_ROLES`) move from one drawing to the next — what a viewer sees as
+a hold followed by a pop (issue 15). It uses none of MoNACA's D (no curves, no per-joint
+normalization, no weights), so it rates every method alike. ``jumps`` holds each interval's
+largest ratio (``None`` where not rated).
+
 **Fast spans and the share of drawings in them** (``fast_share``, ``fast_time_share``): a
 source frame is fast when its 3D speed (``analysis["speed"]``, units per second) is at least
 ``fast.threshold`` × the clip's peak speed and at least ``fast.min_speed`` × H per second —
@@ -105,6 +114,9 @@ class Quality:
             left out) whose D satisfies C1, C2, and both (NaN when there is none).
         c1, c2: per interval (``None`` for an interval without in-betweens or left out as
             fast).
+        jump_rate: share of the intervals with at least two in-betweens (fast ones left out)
+            whose consecutive screen displacements differ by more than 5× somewhere;
+            ``jumps``: each one's largest ratio (``None`` where not rated).
         spaced_intervals: the intervals with at least one in-between, fast ones left out (the
             rates' base).
         fast_share: share of the drawings whose source frame is in a fast span.
@@ -126,6 +138,8 @@ class Quality:
     spacing_rate: float
     c1: Tuple[Optional[bool], ...]
     c2: Tuple[Optional[bool], ...]
+    jump_rate: float
+    jumps: Tuple[Optional[float], ...]
     spaced_intervals: int
     fast_share: float
     fast_time_share: float
@@ -142,6 +156,7 @@ class Quality:
             "c1_rate": self.c1_rate,
             "c2_rate": self.c2_rate,
             "spacing_rate": self.spacing_rate,
+            "jump_rate": self.jump_rate,
             "fast_share": self.fast_share,
             "fast_time_share": self.fast_time_share,
         }
@@ -193,6 +208,28 @@ def interval_spacing(interval, frames: Sequence[int], fastest: int, curve: str =
     seg = int(np.searchsorted(np.asarray(L), int(fastest), side="left")) - 1
     seg = min(max(seg, 0), len(L) - 2)
     return spacing_conditions(D, seg)
+
+
+#: Consecutive screen displacements differing by more than this make a jump.
+JUMP_RATIO = 5.0
+
+
+def screen_jump(interval, frames: Sequence[int], joints: Sequence[int]) -> float:
+    """The largest ratio of two consecutive screen displacements of the drawn ``frames``
+    (local, keys included) of an ``(N + 1, J, 2)`` interval: each displacement is the mean
+    distance the ``joints`` move from one drawing to the next. 1 for fewer than three
+    drawings; two still steps count as equal, a still step beside a moving one as +inf."""
+    iv = np.asarray(interval, dtype=np.float64)
+    L = _local(frames, 0, len(iv) - 1)
+    pts = iv[L][:, list(joints)]
+    s = np.linalg.norm(np.diff(pts, axis=0), axis=2).mean(axis=1)
+    worst = 1.0
+    for a, b in zip(s[:-1], s[1:]):
+        lo, hi = min(a, b), max(a, b)
+        if hi <= 1e-12:
+            continue
+        worst = max(worst, hi / lo if lo > 0 else math.inf)
+    return float(worst)
 
 
 def fast_frames(speed, height: float, threshold: float, min_speed: float, first: int = 0) -> np.ndarray:
@@ -261,7 +298,13 @@ def quality(result, schedule=None, *, fast_threshold: Optional[float] = None,
     step, curve_err, lengths = [], [], []
     c1s: List[Optional[bool]] = []
     c2s: List[Optional[bool]] = []
+    jumps: List[Optional[float]] = []
     J = projected.shape[1]
+    role_map = an.get("roles")
+    roles = role_map.as_dict() if hasattr(role_map, "as_dict") else dict(role_map or {})
+    from .plots import MAIN_ROLES
+
+    main = sorted({int(roles[r]) for r in MAIN_ROLES if r in roles}) or list(range(J))
     for i, iv in enumerate(ivs):
         src = interval_projection(an, i, iv.start, iv.end)
         local = _local(per_interval[i], iv.start, iv.end)
@@ -278,6 +321,8 @@ def quality(result, schedule=None, *, fast_threshold: Optional[float] = None,
         else:
             c1s.append(None)
             c2s.append(None)
+        rated = len(iv.inbetweens) >= 2 and not left_out[i]
+        jumps.append(screen_jump(src, _local(spacing_frames[i], iv.start, iv.end), main) if rated else None)
 
     drawn = sorted({int(d.source_frame) for d in sch.drawings} | {keys[0], keys[-1]})
     world = np.asarray(result.working.world_positions(), dtype=np.float64)
@@ -309,6 +354,8 @@ def quality(result, schedule=None, *, fast_threshold: Optional[float] = None,
         spacing_rate=_rate(both),
         c1=tuple(c1s),
         c2=tuple(c2s),
+        jump_rate=_rate([None if j is None else j > JUMP_RATIO for j in jumps]),
+        jumps=tuple(jumps),
         spaced_intervals=sum(1 for c in c1s if c is not None),
         fast_share=in_fast / n_draw if n_draw else 0.0,
         fast_time_share=float(fast[first:].sum()) / usable,
@@ -322,5 +369,7 @@ __all__ = [
     "rebuilt_error",
     "total_error",
     "interval_spacing",
+    "screen_jump",
+    "JUMP_RATIO",
     "fast_frames",
 ]

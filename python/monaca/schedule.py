@@ -48,6 +48,10 @@ class Interval:
     curve: str = "natural_cubic"
     hold: str = "start"
     count_capped: bool = False
+    #: In-betweens asked for (fixed or the automatic count's choice) and why fewer were
+    #: placed: "none", "fewer", "budget" or "free_allocation" (spec §3.5 relaxation).
+    requested: int = 0
+    relaxation: str = "none"
 
 
 @dataclass(frozen=True)

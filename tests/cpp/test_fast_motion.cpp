@@ -1,4 +1,5 @@
-// Fast-motion detection (spec §3.5, paper §5.3): the rule per interval.
+// Fast motion (spec §3.5, paper §5.3): the detection rule per interval, and the fast rule's
+// placement (F1–F4 of fast_motion.hpp) with its obake.
 #include "monaca/fast_motion.hpp"
 
 #include <doctest/doctest.h>
@@ -8,6 +9,104 @@
 #include <vector>
 
 using namespace monaca;
+
+namespace {
+
+// A slow wind-up, a burst (a hand whipping through 0.8 H in a few frames) and a slow
+// follow-through: the shape of a punch or a throw. `burst` is where the burst peaks (0..1).
+Positions2D whip(int N, double burst, int joints = 3) {
+    Positions2D p(N + 1, joints);
+    std::vector<double> speed(static_cast<std::size_t>(N) + 1);
+    double total = 0.0;
+    for (int k = 1; k <= N; ++k) {
+        const double u = static_cast<double>(k) / N;
+        speed[static_cast<std::size_t>(k)] = 0.05 + 3.0 * std::exp(-std::pow((u - burst) / 0.05, 2));
+        total += speed[static_cast<std::size_t>(k)];
+    }
+    double x = 0.0;
+    for (int k = 0; k <= N; ++k) {
+        if (k > 0) x += speed[static_cast<std::size_t>(k)] / total;
+        p.at(k, 0) = Vec2(0.8 * x, 0.3 * std::sin(3.0 * x));
+        if (joints > 1) p.at(k, 1) = Vec2(0.4 * x, 0.1 * x * x + 0.5);
+        for (int j = 2; j < joints; ++j) p.at(k, j) = Vec2(0.05 * x, -0.4);
+    }
+    return p;
+}
+
+}  // namespace
+
+TEST_CASE("fast rule: the span holds k_h, exceeds the omission share, the parts decelerate") {
+    for (double burst : {0.3, 0.5, 0.7}) {
+        const int N = 120;
+        const Positions2D p = whip(N, burst);
+        const int kh = fastest_frame(p);
+        for (int n : {2, 4, 6, 9}) {
+            FastMotionSettings fs;
+            InbetweenSettings is;
+            const FastMotionResult r = apply_fast_motion(p, n, fs, is);
+            CAPTURE(burst);
+            CAPTURE(n);
+            REQUIRE(r.applied);
+            CHECK(r.count == n);
+            CHECK(r.relaxation == Relaxation::None);
+            CHECK(r.conditions);
+            CHECK(static_cast<int>(r.frames.size()) == n + 2);
+            CHECK(r.distances == segment_distances(p, r.frames, is.curve));
+            const int h = r.omitted_segment;
+            CHECK(r.omitted.first == r.frames[h]);
+            CHECK(r.omitted.last == r.frames[h + 1]);
+            // F1: the span holds the fastest step and Eq. (3)'s share, and no neighbour is larger.
+            CHECK(r.omitted.first < kh);
+            CHECK(kh <= r.omitted.last);
+            CHECK(r.omitted_share == r.distances[h]);
+            CHECK(r.omitted_share > fs.omission);
+            // F2, F3: D does not grow in time inside either part, adjacent ratios within 3.
+            for (int s = 0; s + 1 < static_cast<int>(r.distances.size()); ++s) {
+                if (s == h - 1 || s == h) continue;
+                CHECK(r.distances[s + 1] <= r.distances[s] + 1e-12);
+                const double lo = std::min(r.distances[s], r.distances[s + 1]);
+                CHECK(std::max(r.distances[s], r.distances[s + 1]) <= 3.0 * lo * (1.0 + 1e-9));
+            }
+            // F4: the in-betweens not bounding the span split by the parts' durations, within one.
+            const int a = r.omitted.first, b = r.omitted.last;
+            const int inner = n - (a > 0) - (b < N);
+            const int before = h > 0 ? h - 1 : 0;
+            const double share = static_cast<double>(a) / (a + N - b);
+            CHECK(std::abs(before - inner * share) <= 1.0 + 1e-9);
+            // Obake: one, strictly inside the span.
+            REQUIRE(r.obake.size() == 1u);
+            CHECK(r.obake[0] > a);
+            CHECK(r.obake[0] < b);
+        }
+    }
+}
+
+TEST_CASE("fast rule: a larger omission widens the span; an unreachable share is reported") {
+    const Positions2D p = whip(120, 0.5);
+    InbetweenSettings is;
+    FastMotionSettings lo, hi;
+    lo.omission = 0.3;
+    hi.omission = 0.7;
+    const FastMotionResult a = apply_fast_motion(p, 5, lo, is), b = apply_fast_motion(p, 5, hi, is);
+    CHECK(a.omitted_share > 0.3);
+    CHECK(b.omitted_share > 0.7);
+    CHECK(b.omitted.length() >= a.omitted.length());
+    // On a line at constant speed a span carries its share of the frames: no span short of
+    // both keys carries 99.9% of D, so the rule is not applicable with in-betweens, and says
+    // so (the pipeline then draws the interval as an ordinary one).
+    Positions2D even(121, 1);
+    for (int k = 0; k <= 120; ++k) even.at(k, 0) = Vec2(0.01 * k, 0.0);
+    FastMotionSettings most;
+    most.omission = 0.999;
+    const FastMotionResult c = apply_fast_motion(even, 6, most, is);
+    CHECK_FALSE(c.applied);
+    CHECK(c.count < 6);
+    // No in-between asked: the whole interval is the span, with its obake.
+    const FastMotionResult d = apply_fast_motion(p, 0, lo, is);
+    CHECK(d.applied);
+    CHECK(d.frames == std::vector<int>{0, 120});
+    CHECK(d.obake.size() == 1u);
+}
 
 TEST_CASE("is_fast_interval: peak over threshold × the clip's peak and over min_speed × H") {
     // Speed rises to 10 at frame 50 of 100; H = 2, so 10 units/s is 5 H/s.

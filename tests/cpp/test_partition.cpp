@@ -1,6 +1,7 @@
-// In-between selection (spec §3.4–3.5): Algorithm 1's D, Algorithm 2 with its final pass,
-// even spacing and the automatic count, on trajectories constructed here. The properties on
-// every interval of the shared captures are in tests/python/test_partition_mocap.py.
+// The in-between solver (partition.hpp, spec §3.5): its conditions on every count, its
+// optimality against exhaustive search, its relaxation and its budgets, on trajectories
+// constructed here. The shared captures' intervals are tests/python/test_partition_mocap.py's;
+// the hard intervals exported from them are tests/python/test_partition_fixtures.py's.
 #include "monaca/partition.hpp"
 
 #include "monaca/curves.hpp"
@@ -10,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <random>
 #include <string>
@@ -27,7 +29,6 @@ Positions2D ease_motion(int N, double peak = 0.5, int joints = 3) {
     Positions2D p(N + 1, joints);
     for (int k = 0; k <= N; ++k) {
         const double u = static_cast<double>(k) / N;
-        // Piecewise warp so that the speed peaks at u = peak: progress goes through ½ there.
         const double w = u < peak ? 0.5 * u / peak : 0.5 + 0.5 * (u - peak) / (1.0 - peak);
         const double x = 0.5 * (1.0 - std::cos(kPi * w));  // 0 → 1, fastest at w = ½
         p.at(k, 0) = Vec2(x, 0.2 * std::sin(kPi * x));
@@ -37,8 +38,28 @@ Positions2D ease_motion(int N, double peak = 0.5, int joints = 3) {
     return p;
 }
 
-bool strictly_increasing_inside(const std::vector<int>& L, int N) {
-    if (L.front() != 0 || L.back() != N) return false;
+// A smooth random path for `joints` joints: speed a sum of bumps, heading drifting.
+Positions2D random_motion(int N, int joints, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Positions2D p(N + 1, joints);
+    for (int j = 0; j < joints; ++j) {
+        const double c1 = u(rng), c2 = u(rng), h0 = 6.0 * u(rng), turn = 2.0 * u(rng) - 1.0;
+        Vec2 at(u(rng), u(rng));
+        for (int k = 0; k <= N; ++k) {
+            const double t = static_cast<double>(k) / N;
+            const double speed = 0.002 + 0.03 * std::exp(-std::pow((t - c1) / 0.15, 2)) +
+                                 0.015 * std::exp(-std::pow((t - c2) / 0.1, 2));
+            const double heading = h0 + turn * 3.0 * t;
+            if (k > 0) at += speed * Vec2(std::cos(heading), std::sin(heading));
+            p.at(k, j) = at;
+        }
+    }
+    return p;
+}
+
+bool valid_frames(const std::vector<int>& L, int N) {
+    if (L.size() < 2 || L.front() != 0 || L.back() != N) return false;
     for (std::size_t i = 1; i < L.size(); ++i)
         if (L[i] <= L[i - 1]) return false;
     return true;
@@ -46,217 +67,267 @@ bool strictly_increasing_inside(const std::vector<int>& L, int N) {
 
 double sum(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0); }
 
+// The tsume conditions on D, written out here independently of the core: unimodal at the
+// segment containing k_h, adjacent ratios within r.
+bool tsume_ok(const std::vector<double>& D, const std::vector<int>& L, int kh, double r) {
+    int h = 0;
+    while (h + 1 < static_cast<int>(D.size()) && L[static_cast<std::size_t>(h) + 1] < kh) ++h;
+    for (int s = 0; s < h; ++s)
+        if (D[s] > D[s + 1] + 1e-12) return false;
+    for (int s = h + 1; s < static_cast<int>(D.size()); ++s)
+        if (D[s] > D[s - 1] + 1e-12) return false;
+    for (std::size_t s = 0; s + 1 < D.size(); ++s) {
+        const double lo = std::min(D[s], D[s + 1]), hi = std::max(D[s], D[s + 1]);
+        if (hi > r * lo * (1.0 + 1e-9) && hi > 1e-12) return false;
+    }
+    return true;
+}
+
+// The objective, written out: every frame's squared distance (all joints) to the drawing at
+// the nearer end of its segment in source time (the earlier one at a tie, as mid = ⌊(i+j)/2⌋).
+double stepped_cost(const Positions2D& p, const std::vector<int>& L) {
+    double cost = 0.0;
+    for (std::size_t s = 0; s + 1 < L.size(); ++s) {
+        const int a = L[s], b = L[s + 1], mid = (a + b) / 2;
+        for (int k = a + 1; k < b; ++k) {
+            const int c = k <= mid ? a : b;
+            for (int j = 0; j < p.num_joints; ++j) {
+                const Vec2 d = p.at(k, j) - p.at(c, j);
+                cost += glm::dot(d, d);
+            }
+        }
+    }
+    return cost;
+}
+
+double cost_of(const InbetweenResult& r, const Positions2D& p) {
+    return r.stepped_error * r.stepped_error * p.num_frames * p.num_joints;
+}
+
+// Every placement of n in-betweens in 1..N−1 (lexicographic), calling f(frames).
+template <class F>
+void each_placement(int N, int n, F f) {
+    std::vector<int> L(static_cast<std::size_t>(n) + 2);
+    L.front() = 0;
+    L.back() = N;
+    std::vector<int> idx(static_cast<std::size_t>(n));
+    std::iota(idx.begin(), idx.end(), 1);
+    while (true) {
+        for (int i = 0; i < n; ++i) L[static_cast<std::size_t>(i) + 1] = idx[static_cast<std::size_t>(i)];
+        f(L);
+        int i = n - 1;
+        while (i >= 0 && idx[static_cast<std::size_t>(i)] == N - n + i) --i;
+        if (i < 0) return;
+        ++idx[static_cast<std::size_t>(i)];
+        for (int k = i + 1; k < n; ++k) idx[static_cast<std::size_t>(k)] = idx[static_cast<std::size_t>(k) - 1] + 1;
+    }
+}
+
+// The least stepped cost over every placement of n whose exact D meets the tsume
+// conditions; +inf when none does.
+double exhaustive_optimum(const Positions2D& p, int n, CurveType curve, int kh, double r) {
+    double best = std::numeric_limits<double>::infinity();
+    each_placement(p.num_frames - 1, n, [&](const std::vector<int>& L) {
+        const double c = stepped_cost(p, L);
+        if (c >= best) return;
+        if (tsume_ok(segment_distances(p, L, curve), L, kh, r)) best = c;
+    });
+    return best;
+}
+
 }  // namespace
 
-// Joint j's segment lengths through frames L by curves.hpp (checked against scipy / splines
-// elsewhere): the reference the core's D is compared with.
-static std::vector<double> curve_lengths(const Positions2D& p, const std::vector<int>& L, int j, CurveType type) {
-    std::vector<double> knots;
-    std::vector<Vec2> pts;
-    for (int f : L) {
-        knots.push_back(f);
-        pts.push_back(p.at(f, j));
-    }
-    return Curve2D(type, knots, pts).segment_lengths();
-}
-
-TEST_CASE("D matches Curve2D's segment lengths (Algorithm 1)") {
-    std::mt19937 rng(7);
-    std::normal_distribution<double> noise(0.0, 0.01);
-    const int N = 40;
-    Positions2D p = ease_motion(N, 0.4, 4);
-    for (int k = 0; k <= N; ++k) p.at(k, 3) = Vec2(noise(rng), 0.5 * k / N + noise(rng));
-    const std::vector<int> L = {0, 5, 13, 20, 31, 40};
-    const std::vector<double> W = {1.0, 0.5, 2.0, 0.7};
-    for (CurveType type : {CurveType::NaturalCubic, CurveType::CatmullRom, CurveType::Linear}) {
-        CAPTURE(to_string(type));
-        // Reference: the curves of curves.hpp (checked against scipy / splines elsewhere),
-        // joint 2 left out because it does not move.
-        std::vector<double> ref(L.size() - 1, 0.0);
-        double wsum = 0.0;
-        for (int j : {0, 1, 3}) {
-            const std::vector<double> len = curve_lengths(p, L, j, type);
-            for (std::size_t s = 0; s < len.size(); ++s) ref[s] += W[j] * len[s] / sum(len);
-            wsum += W[j];
-        }
-        const std::vector<double> D = segment_distances(p, L, type, W);
-        REQUIRE(D.size() == ref.size());
-        CHECK(sum(D) == doctest::Approx(1.0).epsilon(1e-12));
-        for (std::size_t s = 0; s < D.size(); ++s) CHECK(D[s] == doctest::Approx(ref[s] / wsum).epsilon(1e-9));
-    }
-}
-
-TEST_CASE("D: still joints are left out, a still interval is uniform") {
-    Positions2D still(11, 2, Vec2(0.3, 0.4));
-    const std::vector<double> D = segment_distances(still, {0, 2, 10}, CurveType::NaturalCubic);
-    CHECK(D[0] == doctest::Approx(0.5));
-    CHECK(D[1] == doctest::Approx(0.5));
-    // A joint that moves out and back so that its points at the chosen frames coincide has
-    // no defined R_j and is left out: D comes from the other joint alone.
-    Positions2D p(11, 2);
-    for (int k = 0; k <= 10; ++k) {
-        p.at(k, 0) = Vec2(std::sin(kPi * k / 5.0), 0.0);  // 0 at frames 0, 5, 10
-        p.at(k, 1) = Vec2(0.1 * k * k, 0.0);
-    }
-    const std::vector<double> both = segment_distances(p, {0, 5, 10}, CurveType::Linear);
-    const std::vector<double> alone = segment_distances(p, {0, 5, 10}, CurveType::Linear, {0.0, 1.0});
-    CHECK(both[0] == doctest::Approx(alone[0]));
-    CHECK(both[0] == doctest::Approx(0.25));  // 2.5 of 10 for x = 0.1 k²
-}
-
-TEST_CASE("joint entropy and weights (spec §3.4 decision)") {
-    const int F = 101;
-    Positions2D clip(F, 3);
-    for (int k = 0; k < F; ++k) {
-        clip.at(k, 0) = Vec2(0.01 * k, 0.0);                        // constant speed
-        clip.at(k, 1) = Vec2(k >= 40 && k < 50 ? 0.1 * (k - 40) : (k >= 50 ? 1.0 : 0.0), 0.0);  // one burst
-        clip.at(k, 2) = Vec2(1.0, 1.0);                             // never moves
-    }
-    const std::vector<double> H = joint_entropy(clip);
-    CHECK(H[0] == doctest::Approx(1.0));
-    CHECK(H[1] == doctest::Approx(std::log(10.0) / std::log(100.0)));  // 10 equal steps of 100
-    CHECK(H[2] == 1.0);
-    const JointWeighting w = joint_weighting(clip, {0, 50, 100});
-    CHECK(w.mean_interval_path[0] == doctest::Approx(0.5));
-    CHECK(w.mean_interval_path[1] == doctest::Approx(0.5));
-    // Interval [0, 50]: joint 1 has all its path there (A = 2), joint 0 its mean (A = 1).
-    Positions2D first(51, 3);
-    for (int k = 0; k <= 50; ++k)
-        for (int j = 0; j < 3; ++j) first.at(k, j) = clip.at(k, j);
-    const std::vector<double> W = joint_weights(first, w);
-    CHECK(W[0] == doctest::Approx(1.0));
-    CHECK(W[1] == doctest::Approx(std::pow(2.0, 1.0 - H[1])));
-    CHECK(W[2] == 0.0);
-    CHECK_THROWS_AS(joint_weighting(clip, {0}), SettingsError);
-    CHECK_THROWS_AS(joint_weighting(clip, {0, 200}), SettingsError);
-    CHECK_THROWS_AS(joint_weights(first, JointWeighting{{1.0}, {1.0}}), SettingsError);
-}
-
-TEST_CASE("fastest frame is the step of maximum weighted speed") {
-    Positions2D p(21, 2, Vec2(0.0));
-    for (int k = 0; k <= 20; ++k) p.at(k, 0) = Vec2(k <= 7 ? 0.01 * k : 0.07 + 0.05 * (k - 7) * (k <= 8) + 0.05 * (k > 8) + 0.01 * std::max(0, k - 8), 0.0);
-    CHECK(fastest_frame(p) == 8);  // the step 7 → 8 is the long one
-    const std::vector<double> s = interval_speed(p);
-    CHECK(s[0] == s[1]);
-    CHECK(fastest_frame(Positions2D(5, 2, Vec2(1.0))) == 1);  // still: step 1
-}
-
-TEST_CASE("tsume: C1 and C2 for every count, widest around the speed peak") {
+TEST_CASE("tsume: C1, C2 and the not-extreme bound for every count, widest around the speed peak") {
     for (double peak : {0.5, 0.3, 0.75}) {
         const int N = 72;
         const Positions2D p = ease_motion(N, peak);
         for (CurveType type : {CurveType::NaturalCubic, CurveType::CatmullRom, CurveType::Linear}) {
             InbetweenSettings s;
             s.curve = type;
-            const std::vector<InbetweenResult> rs = partition_tsume_sequence(p, 20, s);
-            REQUIRE(rs.size() == 20u);
-            for (const InbetweenResult& r : rs) {
+            for (int n = 1; n <= 20; ++n) {
+                const InbetweenResult r = partition_tsume(p, n, s);
                 CAPTURE(peak);
                 CAPTURE(to_string(type));
-                CAPTURE(r.count);
-                CHECK(strictly_increasing_inside(r.frames, N));
-                CHECK(static_cast<int>(r.frames.size()) == r.count + 2);
+                CAPTURE(n);
+                REQUIRE(valid_frames(r.frames, N));
+                CHECK(r.count == n);
+                CHECK(r.requested == n);
+                CHECK(r.relaxation == Relaxation::None);
                 CHECK(sum(r.distances) == doctest::Approx(1.0));
+                CHECK(r.distances == segment_distances(p, r.frames, type));
                 CHECK(r.c1);
                 CHECK(r.c2);
-                CHECK(r.infeasible == Infeasibility::None);
-                // k_h's segment contains the step k_h and holds the largest D; the keys'
-                // segments are smaller (the spacing shrinks toward the keys).
+                CHECK(r.ratio_ok);
+                CHECK(r.adjacent_ratio <= 3.0 * (1.0 + 1e-9));
+                CHECK(tsume_ok(r.distances, r.frames, r.fastest_frame, 3.0));
+                CHECK(cost_of(r, p) == doctest::Approx(stepped_cost(p, r.frames)).epsilon(1e-9));
+                // The segment containing the step k_h is the largest; the keys' are smaller.
                 const int sh = r.fastest_segment;
                 CHECK(r.frames[sh] < r.fastest_frame);
                 CHECK(r.fastest_frame <= r.frames[sh + 1]);
-                CHECK(r.distances[sh] == *std::max_element(r.distances.begin(), r.distances.end()));
-                if (sh != 0) CHECK(r.distances.front() < r.distances[sh]);
-                if (sh != r.count) CHECK(r.distances.back() < r.distances[sh]);
+                CHECK(r.distances[sh] + 1e-12 >= *std::max_element(r.distances.begin(), r.distances.end()));
+                if (n >= 2 && sh != 0) CHECK(r.distances.front() < r.distances[sh]);
+                if (n >= 2 && sh != n) CHECK(r.distances.back() < r.distances[sh]);
             }
-            // The fastest step is near the warp's peak.
-            CHECK(std::abs(rs[0].fastest_frame - peak * N) <= 2.0);
         }
     }
 }
 
-TEST_CASE("tsume n = 1 puts the longer segment on k_h's side") {
-    for (double peak : {0.25, 0.4, 0.6, 0.8}) {
-        const int N = 60;
-        const Positions2D p = ease_motion(N, peak, 2);
-        const InbetweenResult r = partition_tsume(p, 1);
-        CAPTURE(peak);
-        REQUIRE(r.frames.size() == 3u);
-        const int other = 1 - r.fastest_segment;
-        CHECK(r.distances[r.fastest_segment] > r.distances[other]);
-        CHECK(r.frames[r.fastest_segment] < r.fastest_frame);
-        CHECK(r.fastest_frame <= r.frames[r.fastest_segment + 1]);
-        // The inverse ratio: with the candidate at k_h the halves were d_p, d_q; the chosen
-        // frame's shares are close to d_q : d_p.
-        const std::vector<double> at_kh = segment_distances(p, {0, r.fastest_frame, N}, CurveType::NaturalCubic);
-        CHECK(r.distances[0] == doctest::Approx(at_kh[1]).epsilon(0.1));
+TEST_CASE("tsume is the exact optimum: one joint, linear curves, against exhaustive search") {
+    // With one joint and straight segments, D of a segment is its chord over the sum of the
+    // chords: the solver's surrogate has the same order and the same ratios, so the programme
+    // is exact, and the exhaustive search's optimum must be met to rounding. Infeasible
+    // counts must be relaxed, never returned.
+    InbetweenSettings s;
+    s.curve = CurveType::Linear;
+    int compared = 0, infeasible = 0;
+    for (unsigned seed = 1; seed <= 12; ++seed) {
+        const int N = 12 + static_cast<int>(seed % 5);
+        const Positions2D p = random_motion(N, 1, seed);
+        const int kh = fastest_frame(p);
+        for (int n = 1; n <= 4; ++n) {
+            CAPTURE(seed);
+            CAPTURE(n);
+            const double best = exhaustive_optimum(p, n, CurveType::Linear, kh, s.max_adjacent_ratio);
+            const InbetweenResult r = partition_tsume(p, n, s);
+            CHECK(tsume_ok(r.distances, r.frames, kh, s.max_adjacent_ratio));
+            if (best == std::numeric_limits<double>::infinity()) {
+                ++infeasible;
+                CHECK(r.count < n);
+                CHECK(r.relaxation == Relaxation::Fewer);
+                continue;
+            }
+            ++compared;
+            CHECK(r.relaxation == Relaxation::None);
+            CHECK(r.count == n);
+            // Float tables: the optimum to 1e-5 relative.
+            CHECK(cost_of(r, p) <= best * (1.0 + 1e-5) + 1e-12);
+        }
     }
+    CHECK(compared >= 40);
+    MESSAGE("exhaustive comparisons: " << compared << ", infeasible counts: " << infeasible);
 }
 
-TEST_CASE("even spacing gives equal D") {
+TEST_CASE("tsume on several joints and Catmull-Rom: the verdict holds, the cost near the exhaustive optimum") {
+    // Here the surrogate (chords) only approximates the exact D, so the programme is exact on
+    // the surrogate; its result must meet the exact conditions, and its cost is compared
+    // with the exhaustive optimum over the exact D.
+    InbetweenSettings s;
+    double worst = 1.0;
+    int compared = 0;
+    for (unsigned seed = 20; seed < 30; ++seed) {
+        const int N = 14;
+        const Positions2D p = random_motion(N, 3, seed);
+        const int kh = fastest_frame(p);
+        for (int n = 1; n <= 3; ++n) {
+            CAPTURE(seed);
+            CAPTURE(n);
+            const InbetweenResult r = partition_tsume(p, n, s);
+            CHECK(tsume_ok(r.distances, r.frames, kh, s.max_adjacent_ratio));
+            const double best = exhaustive_optimum(p, n, CurveType::CatmullRom, kh, s.max_adjacent_ratio);
+            if (best == std::numeric_limits<double>::infinity() || r.count != n) continue;
+            ++compared;
+            worst = std::max(worst, cost_of(r, p) / best);
+        }
+    }
+    MESSAGE("Catmull-Rom, 3 joints: worst cost / exhaustive optimum " << worst << " over " << compared);
+    CHECK(compared >= 20);
+    CHECK(worst <= 1.25);
+}
+
+TEST_CASE("even spacing: equal D as far as whole frames allow, against exhaustive search") {
     const int N = 120;
     const Positions2D p = ease_motion(N, 0.4);
-    for (int n = 1; n <= 6; ++n) {
-        InbetweenSettings s;
-        s.spacing = Spacing::Even;
-        const InbetweenResult r = partition_even(p, n, s);
+    for (int n = 1; n <= 10; ++n) {
+        const InbetweenResult r = partition_even(p, n);
         CAPTURE(n);
-        CHECK(strictly_increasing_inside(r.frames, N));
+        CHECK(valid_frames(r.frames, N));
+        CHECK(r.spacing == Spacing::Even);
+        CHECK(r.count == n);
         const auto [lo, hi] = std::minmax_element(r.distances.begin(), r.distances.end());
         CHECK(r.even_spread == doctest::Approx(*hi / *lo - 1.0));
         CHECK(r.even_ok == (*hi <= 1.1 * *lo));
-        // Within 10% where whole frames allow it (see InbetweenResult::even_resolution).
-        const double rho = r.even_resolution;
-        CHECK(r.even_spread <= std::max(0.1, (1.0 + rho) / (1.0 - rho) - 1.0));
-        if (rho < 0.045) CHECK(r.even_ok);
-        MESSAGE("n=" << n << " spread " << r.even_spread << " resolution " << rho);
+        if (n > 3) continue;
+        // The least spread over every placement (exact D), and ours within 1% of it.
+        double best = std::numeric_limits<double>::infinity();
+        each_placement(N, n, [&](const std::vector<int>& L) {
+            const std::vector<double> D = segment_distances(p, L, CurveType::CatmullRom);
+            const auto [a, b] = std::minmax_element(D.begin(), D.end());
+            best = std::min(best, *b / *a - 1.0);
+        });
+        MESSAGE("n = " << n << ": spread " << r.even_spread << ", exhaustive optimum " << best);
+        CHECK(r.even_spread <= best + 0.01);
     }
 }
 
-TEST_CASE("termination and results on still, tiny and degenerate intervals") {
-    // Still: evenly spaced frames, uniform D, conditions hold, automatic count 0.
+TEST_CASE("relaxation: fewer in-betweens when no placement of the count meets the conditions") {
+    // n = N − 1 fixes every frame, and this motion breaks C2 there (step 3 outgrows step 2
+    // after the fastest step 1): the solver places fewer and says so.
+    Positions2D fixed(4, 1);
+    fixed.at(0, 0) = Vec2(0.0, 0.0);
+    fixed.at(1, 0) = Vec2(1.0, 0.0);
+    fixed.at(2, 0) = Vec2(1.1, 0.0);
+    fixed.at(3, 0) = Vec2(2.0, 0.0);
+    InbetweenSettings lin;
+    lin.curve = CurveType::Linear;
+    const InbetweenResult r = partition_tsume(fixed, 2, lin);
+    CHECK(r.requested == 2);
+    CHECK(r.count < 2);
+    CHECK(r.relaxation == Relaxation::Fewer);
+    CHECK(r.c1);
+    CHECK(r.c2);
+    CHECK(r.ratio_ok);
+    CHECK(std::string(to_string(r.relaxation)) == "fewer");
+}
+
+TEST_CASE("long intervals and many in-betweens stay within the budgets") {
+    // 4,000 frames (33 s at 120 fps) with 200 in-betweens: far beyond the exact programme's
+    // budget, so the candidates are a grid and a refinement; the conditions still hold (or the
+    // count is relaxed with a reason), and the run is bounded (no timing: the budgets bound
+    // the states, this checks that the grid was used).
+    const int N = 4000;
+    const Positions2D p = ease_motion(N, 0.4);
+    const InbetweenResult r = partition_tsume(p, 200);
+    CHECK(valid_frames(r.frames, N));
+    CHECK(r.grid > 1);
+    CHECK(r.c1);
+    CHECK(r.c2);
+    CHECK(r.ratio_ok);
+    CHECK((r.count == 200) == (r.relaxation == Relaxation::None));
+    MESSAGE("N = 4000, n = 200: grid " << r.grid << ", band " << r.band << ", passes " << r.passes << ", count "
+                                        << r.count << " (" << to_string(r.relaxation) << ")");
+}
+
+TEST_CASE("deterministic, and still, tiny and degenerate intervals") {
+    const Positions2D e = ease_motion(90, 0.35);
+    for (int n : {3, 11}) CHECK(partition_tsume(e, n).frames == partition_tsume(e, n).frames);
+
+    // Still: evenly spaced frames, uniform D, conditions hold.
     const Positions2D still(31, 3, Vec2(0.2, 0.1));
     const InbetweenResult rs = partition_tsume(still, 4);
     CHECK(rs.still);
     CHECK(rs.frames == std::vector<int>{0, 6, 12, 18, 24, 30});
     CHECK(rs.c1);
     CHECK(rs.c2);
-    const InbetweenResult ra = choose_inbetweens(still, 10);
-    CHECK(ra.count == 0);
-    CHECK(ra.frames == std::vector<int>{0, 30});
-    CHECK_FALSE(ra.cap_hit);
 
-    // Tiny intervals: every count up to N − 1.
+    // Tiny intervals: every count up to N − 1, valid frames, conditions or a relaxation.
     for (int N : {1, 2, 3, 4}) {
         const Positions2D p = ease_motion(N, 0.5);
         for (int n = 0; n <= N - 1; ++n) {
             CAPTURE(N);
             CAPTURE(n);
             const InbetweenResult r = partition_tsume(p, n);
-            CHECK(strictly_increasing_inside(r.frames, N));
-            CHECK(r.count == n);
-            if (!(r.c1 && r.c2)) CHECK(r.infeasible == Infeasibility::NoFreedom);
-            const InbetweenResult e = partition_even(p, n);
-            CHECK(strictly_increasing_inside(e.frames, N));
+            CHECK(valid_frames(r.frames, N));
+            CHECK((r.count == n || r.relaxation != Relaxation::None));
+            CHECK(r.c1);
+            CHECK(r.c2);
+            const InbetweenResult ev = partition_even(p, n);
+            CHECK(valid_frames(ev.frames, N));
+            CHECK(ev.count == n);
         }
-        const InbetweenResult a = choose_inbetweens(p, -1);
-        CHECK(a.count <= std::max(0, N - 1));
     }
 
-    // n = N − 1 fixes every frame: C2 is violated here by the motion itself and reported.
-    Positions2D fixed(4, 1);
-    fixed.at(0, 0) = Vec2(0.0, 0.0);
-    fixed.at(1, 0) = Vec2(1.0, 0.0);   // step 1: the fastest
-    fixed.at(2, 0) = Vec2(1.1, 0.0);
-    fixed.at(3, 0) = Vec2(2.0, 0.0);   // step 3 is longer than step 2
-    InbetweenSettings lin;
-    lin.curve = CurveType::Linear;
-    const InbetweenResult rf = partition_tsume(fixed, 2, lin);
-    CHECK(rf.frames == std::vector<int>{0, 1, 2, 3});
-    CHECK_FALSE(rf.c2);
-    CHECK(rf.infeasible == Infeasibility::NoFreedom);
-
-    // Degenerate: every joint at the same point, one joint in pure noise.
+    // Degenerate: one joint fixed, one in pure noise.
     std::mt19937 rng(3);
     std::normal_distribution<double> noise(0.0, 0.05);
     Positions2D jitter(50, 2, Vec2(0.0));
@@ -264,116 +335,26 @@ TEST_CASE("termination and results on still, tiny and degenerate intervals") {
     for (int n : {1, 5, 20, 48}) {
         const InbetweenResult r = partition_tsume(jitter, n);
         CAPTURE(n);
-        CHECK(strictly_increasing_inside(r.frames, 49));
-        CHECK(((r.c1 && r.c2) || r.infeasible != Infeasibility::None));
-    }
-}
-
-TEST_CASE("the final pass restores C2 when the greedy steps leave it broken") {
-    // A fast start, then slow drift, then a second, slower burst: the greedy placement
-    // breaks C2 for several counts; the final pass must fix it or say why not.
-    const int N = 90;
-    Positions2D p(N + 1, 2);
-    double x = 0.0;
-    for (int k = 0; k <= N; ++k) {
-        const double v = 0.02 * std::exp(-0.5 * std::pow((k - 20) / 4.0, 2)) +
-                         0.012 * std::exp(-0.5 * std::pow((k - 65) / 10.0, 2)) + 0.0005;
-        x += k > 0 ? v : 0.0;
-        p.at(k, 0) = Vec2(x, 0.1 * std::sin(3.0 * x));
-        p.at(k, 1) = Vec2(0.5 * x, 0.2);
-    }
-    int fixed_by_pass = 0;
-    for (const InbetweenResult& r : partition_tsume_sequence(p, 20)) {
-        CAPTURE(r.count);
-        CHECK(strictly_increasing_inside(r.frames, N));
+        CHECK(valid_frames(r.frames, 49));
         CHECK(r.c1);
         CHECK(r.c2);
-        if (r.final_moves > 0) ++fixed_by_pass;
-        CHECK(r.final_moves <= N * (r.count + 1) * 7);  // bounded: phase 1 plus 6 fallback descents
-    }
-    MESSAGE("counts the final pass had to fix: " << fixed_by_pass);
-}
-
-TEST_CASE("dense counts on capture-like motion: C1/C2 always, deterministic") {
-    // The shape of the shared clips' hard cases (issue 4): a 60 fps capture resampled to
-    // 120 fps (frame steps in equal pairs), small jitter, a speed that rises and falls, and
-    // ends that slow almost to rest; counts up to koma 1 at 24 fps (about N/5), where the final
-    // pass needs its constructive phases (2a–2c here; the cases that need 2d are the shared
-    // clips' in tests/python/test_partition_mocap.py: no synthetic motion tried needed it).
-    const int N = 150, J = 4;
-    Positions2D p(N + 1, J);
-    for (int j = 0; j < J; ++j) {
-        Vec2 at(0.1 * j, 0.0), prev = at;
-        for (int k = 0; k <= N; k += 2) {
-            const double u = static_cast<double>(k) / N;
-            const double speed = 0.004 + 0.02 * std::exp(-std::pow((u - 0.35) / 0.2, 2)) * (1.0 + 0.3 * j);
-            const double jitter = 0.25 * std::sin(12.9898 * k + 78.233 * j);  // deterministic noise
-            const double angle = 2.0 * u + 0.5 * j + 0.3 * jitter;
-            const double rest = std::min(1.0, std::min(k, N - k) / 6.0);  // nearly still ends
-            at += rest * speed * (1.0 + jitter) * Vec2(std::cos(angle), std::sin(angle));
-            p.at(k, j) = at;
-            if (k > 0) p.at(k - 1, j) = 0.5 * (prev + at);  // the resampled in-between frame
-            prev = at;
-        }
-    }
-    for (CurveType type : {CurveType::NaturalCubic, CurveType::CatmullRom, CurveType::Linear}) {
-        InbetweenSettings s;
-        s.curve = type;
-        const int top = N / 5 - 1;
-        const std::vector<InbetweenResult> rs = partition_tsume_sequence(p, top, s);
-        const std::vector<InbetweenResult> again = partition_tsume_sequence(p, top, s);
-        int not_found = 0, fallback = 0;
-        for (const InbetweenResult& r : rs) {
-            CAPTURE(to_string(type));
-            CAPTURE(r.count);
-            CHECK(strictly_increasing_inside(r.frames, N));
-            CHECK(r.frames == again[static_cast<std::size_t>(r.count - 1)].frames);
-            CHECK(r.distances == segment_distances(p, r.frames, type));
-            bool c1 = false, c2 = false;
-            CHECK(spacing_conditions(r.distances, r.fastest_segment, &c1, &c2) == (r.c1 && r.c2));
-            CHECK((r.c1 && r.c2) == (r.infeasible == Infeasibility::None));
-            // The guarantee, as the mocap test asserts it: never NotFound (n < N − 1 here).
-            if (r.infeasible == Infeasibility::NotFound) ++not_found;
-            if (r.fallback) ++fallback;
-        }
-        CAPTURE(to_string(type));
-        CHECK(not_found == 0);
-        // The motion does exercise the constructive phases (measured: 10, 11 and 17 of the 29
-        // counts for natural cubic, Catmull-Rom and linear).
-        CHECK(fallback > 0);
+        CHECK(r.ratio_ok);
     }
 }
 
-TEST_CASE("automatic count: DTW threshold, cap and monotonicity") {
-    const int N = 96;
-    const Positions2D p = ease_motion(N, 0.35);
-    InbetweenSettings loose, tight;
-    loose.dtw_threshold = 0.02;
-    tight.dtw_threshold = 0.001;
-    const InbetweenResult a = choose_inbetweens(p, -1, loose);
-    const InbetweenResult b = choose_inbetweens(p, -1, tight);
-    CHECK(a.count >= 1);
-    CHECK(a.count <= b.count);
-    CHECK(a.dtw_error <= loose.dtw_threshold);
-    CHECK_FALSE(a.cap_hit);
-    // Each count below the chosen one was above the threshold.
-    for (int n = 1; n < b.count; ++n)
-        CHECK(rebuild_error(p, partition_tsume(p, n, tight).frames, tight.curve) > tight.dtw_threshold);
-    // The cap: fewer slots than the threshold needs.
-    const InbetweenResult c = choose_inbetweens(p, 1, tight);
-    CHECK(c.count == 1);
-    CHECK(c.cap_hit);
-    CHECK(c.dtw_error > tight.dtw_threshold);
-    // A fixed count above the slots is clipped and reported.
-    InbetweenSettings fixed;
-    fixed.count = 5;
-    const InbetweenResult d = choose_inbetweens(p, 3, fixed);
-    CHECK(d.count == 3);
-    CHECK(d.cap_hit);
-    // rebuild_error is 0 when every frame is chosen.
-    std::vector<int> all(N + 1);
-    std::iota(all.begin(), all.end(), 0);
-    CHECK(rebuild_error(p, all, CurveType::NaturalCubic) == doctest::Approx(0.0).epsilon(1e-12));
+TEST_CASE("measure_inbetweens reports a given placement") {
+    const Positions2D p = ease_motion(60, 0.4);
+    const std::vector<int> L{0, 10, 25, 33, 48, 60};
+    const InbetweenResult r = measure_inbetweens(p, L);
+    CHECK(r.frames == L);
+    CHECK(r.count == 4);
+    CHECK(r.distances == segment_distances(p, L, CurveType::CatmullRom));
+    CHECK(r.adjacent_ratio == adjacent_ratio(r.distances));
+    CHECK(cost_of(r, p) == doctest::Approx(stepped_cost(p, L)).epsilon(1e-9));
+    bool c1 = false, c2 = false;
+    spacing_conditions(r.distances, r.fastest_segment, &c1, &c2);
+    CHECK(r.c1 == c1);
+    CHECK(r.c2 == c2);
 }
 
 TEST_CASE("settings and arguments are validated") {
@@ -386,9 +367,6 @@ TEST_CASE("settings and arguments are validated") {
         CHECK(std::string(e.what()).find("[0, 9]") != std::string::npos);
     }
     CHECK_THROWS_AS(partition_even(p, -1), SettingsError);
-    InbetweenSettings fixed;
-    fixed.count = 12;
-    CHECK_THROWS_AS(choose_inbetweens(p, -1, fixed), SettingsError);
     InbetweenSettings bad;
     bad.dtw_threshold = 0.0;
     CHECK_THROWS_AS(bad.validate(), SettingsError);
@@ -398,69 +376,13 @@ TEST_CASE("settings and arguments are validated") {
     bad = {};
     bad.even_tolerance = 2.0;
     CHECK_THROWS_AS(bad.validate(), SettingsError);
-    CHECK_THROWS_AS(partition_tsume(p, 2, {}, {1.0}), SettingsError);          // weights size
-    CHECK_THROWS_AS(partition_tsume(p, 2, {}, {}, 11), SettingsError);         // fastest frame
-    CHECK_THROWS_AS(segment_distances(p, {0, 5, 5, 10}, CurveType::Linear), SettingsError);
-    CHECK_THROWS_AS(segment_distances(p, {1, 10}, CurveType::Linear), SettingsError);
-    CHECK_THROWS_AS(partition_tsume(Positions2D(1, 2), 0), SettingsError);     // one frame
+    CHECK_THROWS_AS(partition_tsume(p, 2, {}, {1.0}), SettingsError);   // weights size
+    CHECK_THROWS_AS(partition_tsume(p, 2, {}, {}, 11), SettingsError);  // fastest frame
+    CHECK_THROWS_AS(measure_inbetweens(p, {0, 5, 5, 10}), SettingsError);
+    CHECK_THROWS_AS(partition_tsume(Positions2D(1, 2), 0), SettingsError);  // one frame
     Positions2D nan = ease_motion(10);
     nan.at(3, 1).x = std::nan("");
     CHECK_THROWS_AS(partition_tsume(nan, 2), InputError);
     CHECK(spacing_from_string("even") == Spacing::Even);
     CHECK_THROWS_AS(spacing_from_string("fast"), SettingsError);
-}
-
-TEST_CASE("segment lengths stay accurate where a joint turns back (error-bounded quadrature)") {
-    // Joint 0 moves out and back inside one segment (its speed touches zero there), joint 1
-    // nearly stops inside another, joint 2 runs a smooth arc: D equals Curve2D's lengths.
-    const int N = 60;
-    Positions2D p(N + 1, 3);
-    for (int k = 0; k <= N; ++k) {
-        const double t = static_cast<double>(k) / N;
-        p.at(k, 0) = Vec2(std::sin(2.0 * kPi * t), 0.1 * t);
-        p.at(k, 1) = Vec2(std::pow(t - 0.5, 3) * 8.0, 0.2 * std::cos(kPi * t));
-        p.at(k, 2) = Vec2(std::cos(0.5 * kPi * t), std::sin(0.5 * kPi * t));
-    }
-    for (CurveType type : {CurveType::NaturalCubic, CurveType::CatmullRom}) {
-        for (const std::vector<int>& L : {std::vector<int>{0, 30, 60}, std::vector<int>{0, 7, 22, 38, 51, 60},
-                                          std::vector<int>{0, 1, 2, 58, 59, 60}}) {
-            CAPTURE(to_string(type));
-            std::vector<double> ref(L.size() - 1, 0.0);
-            for (int j = 0; j < 3; ++j) {
-                const std::vector<double> len = curve_lengths(p, L, j, type);
-                for (std::size_t s = 0; s < len.size(); ++s) ref[s] += len[s] / sum(len) / 3.0;
-            }
-            const std::vector<double> D = segment_distances(p, L, type);
-            for (std::size_t s = 0; s < D.size(); ++s) CHECK(D[s] == doctest::Approx(ref[s]).epsilon(1e-10));
-        }
-    }
-}
-
-TEST_CASE("automatic count: its DTW error is rebuild_error's to the last bit") {
-    // choose_inbetweens prunes its DTW (cells that cannot be on the optimal path); the error
-    // it reports and compares must be exactly the public one, with and without a band.
-    for (double peak : {0.3, 0.6}) {
-        const Positions2D p = ease_motion(84, peak);
-        for (CurveType type : {CurveType::NaturalCubic, CurveType::CatmullRom}) {
-            for (int window : {0, 5}) {
-                for (double thr : {0.02, 0.004, 0.0008}) {
-                    InbetweenSettings s;
-                    s.curve = type;
-                    s.dtw_window = window;
-                    s.dtw_threshold = thr;
-                    const InbetweenResult r = choose_inbetweens(p, 12, s);
-                    CAPTURE(peak);
-                    CAPTURE(window);
-                    CAPTURE(thr);
-                    CHECK(r.dtw_error == rebuild_error(p, r.frames, type, window));
-                    CHECK(r.cap_hit == (r.dtw_error > thr));
-                    // The count is the first that reaches the threshold.
-                    if (r.count >= 2) {
-                        const InbetweenResult prev = partition_tsume(p, r.count - 1, s);
-                        CHECK(rebuild_error(p, prev.frames, type, window) > thr);
-                    }
-                }
-            }
-        }
-    }
 }

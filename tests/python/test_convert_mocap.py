@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 import monaca
+from monaca import partition as P
 from monaca.quality import quality
 
 
@@ -138,24 +139,33 @@ def test_schedule_file_round_trips(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize("koma", [1, 3])
 def test_inbetweens_meet_the_spacing_conditions(mocap_clip: Path, koma: int) -> None:
-    """Issue 4's guarantee on the conversions themselves (every joint, the pipeline's cameras
+    """Issue 15's guarantee on the conversions themselves (every joint, the pipeline's cameras
     per cut, the automatic count), at the densest koma and the default: every interval with
-    in-betweens that is not fast meets C1 and C2, by the pipeline's own flags and recomputed
-    from the schedule's drawings (monaca.quality). Fast intervals slow into their omission by
-    design (spec §3.5 (c)) and are measured by test_fast_motion instead."""
+    in-betweens that is not fast meets C1, C2 and the not-extreme bound (adjacent D within
+    ``inbetweens.max_adjacent_ratio``), by the pipeline's own flags and recomputed from the
+    schedule's drawings; an interval relaxed to fewer in-betweens says so in the schedule, and
+    at most 2% of them are (none on the shared clips when this was written). Fast intervals
+    follow their own rule (test_fast_motion)."""
     _, result = _converted(str(mocap_clip), koma)
     q = quality(result)
-    spaced = 0
+    ratio = float(result.schedule.settings["inbetweens"]["max_adjacent_ratio"])
+    spaced = relaxed = 0
     for i, iv in enumerate(result.schedule.intervals):
         rec = result.analysis["inbetweens"][i]
         where = f"{mocap_clip.name} koma {koma} interval {i} [{iv.start}, {iv.end}]"
-        assert rec["infeasible"] == "none" or (rec["infeasible"] == "no_freedom"
-                                               and len(iv.inbetweens) == iv.end - iv.start - 1), where
+        assert iv.relaxation in P.RELAXATIONS, where
+        assert (iv.relaxation == "none") == (len(iv.inbetweens) == iv.requested), where
+        relaxed += iv.relaxation != "none"
         if iv.inbetweens and not iv.fast:
             spaced += 1
-            assert rec["c1"] and rec["c2"], where
+            assert rec["c1"] and rec["c2"] and rec["ratio_ok"], where
             assert q.c1[i] and q.c2[i], where
+            src = result.interval_projection(i)
+            D = P.segment_distances(src, [0, *(f - iv.start for f in iv.inbetweens), iv.end - iv.start], iv.curve,
+                                    np.asarray(result.analysis["weights"][i]))
+            assert P.adjacent_ratio(D) <= ratio * (1 + 1e-9), where
     assert spaced == q.spaced_intervals
+    assert relaxed <= 0.02 * max(1, spaced)
 
 
 def test_torso_twist_notice_stays_one_short_line(mocap_dir: Path) -> None:

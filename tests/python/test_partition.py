@@ -50,17 +50,29 @@ def test_rebuild_and_error_match_curves_and_dtw():
 
 def test_tsume_and_even_results():
     X = ease(72, 0.35)
-    seq = P.partition_tsume_sequence(X, 12)
-    assert [r.count for r in seq] == list(range(1, 13))
-    for r in seq:
-        assert r.c1 and r.c2 and r.infeasible == "none"
-        assert r.distances.argmax() == r.fastest_segment
+    for n in range(1, 13):
+        r = P.partition_tsume(X, n)
+        assert r.count == n and r.requested == n and r.relaxation == "none"
+        assert r.c1 and r.c2 and r.ratio_ok
+        assert r.adjacent_ratio == pytest.approx(P.adjacent_ratio(r.distances))
+        assert r.distances[r.fastest_segment] >= r.distances.max() - 1e-12
         np.testing.assert_array_equal(r.inbetweens, r.frames[1:-1])
-    # The same n computed alone equals the sequence's (PARTITION(n) builds on n − 1).
-    np.testing.assert_array_equal(P.partition_tsume(X, 7).frames, seq[6].frames)
+        # The result's fields are measure_inbetweens' of its own frames.
+        m = P.measure_inbetweens(X, r.frames)
+        np.testing.assert_array_equal(m.distances, r.distances)
+        assert m.stepped_error == pytest.approx(r.stepped_error, rel=1e-12)
     e = P.partition_even(X, 4, P.InbetweenSettings(spacing="even"))
     assert e.spacing == "even" and e.even_ok
     assert e.distances.max() <= 1.1 * e.distances.min()
+
+
+def test_count_inbetweens_agrees_with_choose_inbetweens():
+    X = ease(96, 0.35)
+    s = P.InbetweenSettings(dtw_threshold=0.002)
+    r = P.choose_inbetweens(X, None, s)
+    count, err, cap, still = P.count_inbetweens(X, None, s)
+    assert (count, cap, still) == (r.count, r.cap_hit, r.still)
+    assert err <= s.dtw_threshold and r.dtw_error <= s.dtw_threshold
 
 
 def test_entropy_and_weights():

@@ -1,4 +1,4 @@
-"""In-between selection on every key interval of every shared capture (issue 4).
+"""The in-between solver on every key interval of every shared capture (issues 4 and 15).
 
 Scaffolding (documented, shared with benchmarks/bench_partition.py through ``clip_2d``):
 clips are read with monaca.read_bvh and resampled to 120 fps; key poses come from
@@ -8,37 +8,23 @@ joints) projected through one camera for the whole clip, monaca.view's Eq. (1) v
 the usable frames fitted by fit_camera (when monaca.view is not installed: an orthographic
 projection onto the vertical plane containing the dominant horizontal axis), in units of H.
 
-For n from 1 to the interval's maximum, min(N − 1, slots − 1) with slots = the interval's
-length at 24 fps (every output frame a drawing, the densest koma), the tsume result:
+For every count n from 1 to the interval's maximum, min(N − 1, slots − 1) with slots = the
+interval's length at 24 fps (every output frame a drawing, the densest koma), the tsume
+result meets C1, C2 and the not-extreme bound on its exact D — the guarantee, at every count
+— or has fewer in-betweens than asked and says so (``relaxation``). Measured (Catmull-Rom,
+the conversion's curve, 1753 cases): 39 relaxed, all where the requested count leaves fewer
+than 7 frames (1/17 s) per segment, each to the largest count kept below it (dataset-2_walk
+[0, 381] from n ≥ 56 to 55, dataset-1_slash [0, 215] from n ≥ 37 to 33: a walk's steps and a
+slash's wind-ups cannot be spaced unimodally that densely); natural cubic: 66, the same
+intervals. Every other case keeps its count.
 
-* chooses strictly increasing frames inside the interval, D sums to 1 and equals
-  segment_distances of the chosen frames;
-* meets C1 and C2 — the guarantee, not a rate: the only exception allowed is
-  ``no_freedom`` (n = N − 1, every frame chosen). Measured: none of the 1753 cases ends
-  ``not_found``, for either curve (natural cubic: 14 before the final pass's phase 2d, 1
-  before phase 2e — 002_08.bvh [1224, 1498] at n = 53, 5.07 frames per segment; centripetal
-  Catmull-Rom, the conversion's default curve: 8 before 2d, 3 before 2e — 05_02.bvh
-  [95, 219] at n = 22, 23 and the same 002_08 case; see partition.hpp, Infeasibility).
+How far the surrogate the solver programmes on is from the exact D, at the solution
+(Catmull-Rom: chords normalized on the placement itself, the calibration's model; 386
+placements, n = 1, 2, 3 and half the maximum): median 5.2e-4, 99th percentile 2.9e-3,
+maximum 4.5e-3 absolute (D sums to 1); 1.9% relative at most (test_surrogate_is_close).
 
-How far the final pass moved points (issue 4; ``final_shift`` = Σ_i |L_i − L_i(greedy)| in
-frames, over the 1753 natural-cubic cases): 529 cases (30%) needed no move; median 9
-frames, 75th percentile 49, 90th 122, 99th 473, maximum 1549; per in-between a median of
-0.86 frames, 95th percentile 11, maximum 46. By bins: 0: 529, 1: 57, 2: 55, 3–4: 76, 5–9:
-170, 10–19: 185, 20–49: 243, 50–99: 207, 100–999: 228, ≥ 1000: 3. The large moves are the
-577 cases whose placement came from a constructive phase (``fallback``: placed anew, not
-nudged): median 78 frames, maximum 1549 (dataset-2_walk_normal_001.bvh [0, 381], n = 48),
-per in-between median 4.4, maximum 46 (002_08.bvh [1224, 1498], n = 11). The 1176 cases
-that the descent alone repaired moved a median of 2 frames (90th percentile 20, maximum 85;
-per in-between median 0.2, maximum 5.7). 002_08.bvh n = 53, which only phase 2e meets,
-moved 47 frames in all. (Measured after the re-placement of Eq. (2) stopped trying frames
-that score below a point's own, which left more to the final pass: before it, 569 cases
-needed no move and 540 a constructive phase.)
-
-Even spacing is within 10% where whole frames allow it (``even_resolution``), and the
+Even spacing is within 0.02 of the best any placement reaches for n = 1 and 2, and the
 automatic count respects the slots and the DTW threshold.
-
-Each clip's intervals and each interval's whole tsume sequence (n = 1 … max, one C++ call)
-are computed once per session and shared by the tests below.
 """
 
 from __future__ import annotations
@@ -112,46 +98,69 @@ def intervals(path: Path):
     return _intervals(str(path))
 
 
-@lru_cache(maxsize=None)
-def sequence(path: str, a: int, b: int, curve: str = "natural_cubic"):
-    """The tsume results for n = 1 … max_count(N) of interval [a, b] of the clip (default
-    settings but the curve): element n − 1 is partition_tsume(iv, n) (PARTITION(n) builds on
-    n − 1)."""
-    for a_, b_, iv, W in _intervals(path):
-        if (a_, b_) == (a, b):
-            return tuple(P.partition_tsume_sequence(iv, max_count(b - a), P.InbetweenSettings(curve=curve),
-                                                    weights=W))
-    raise KeyError((a, b))
+# The conversion's default curve (centripetal Catmull-Rom) at every count; the natural cubic
+# (the paper's "highly exaggerating" choice) and linear at a few counts per interval.
+def _counts(N: int, curve: str):
+    top = max_count(N)
+    if curve == "catmull_rom":
+        return range(1, top + 1)
+    return sorted({1, 2, max(1, top // 2), top} & set(range(1, top + 1)))
 
 
-# The core's InbetweenSettings default (natural cubic) and the conversion's default curve
-# (centripetal Catmull-Rom, settings "inbetweens.curve"): the guarantee is asserted for both.
-@pytest.mark.parametrize("curve", ["natural_cubic", "catmull_rom"])
+@pytest.mark.parametrize("curve", ["catmull_rom", "natural_cubic", "linear"])
 def test_tsume_conditions_on_every_interval_and_count(mocap_clip: Path, curve: str):
     cases = 0
     for a, b, iv, W in intervals(mocap_clip):
         N = b - a
         if N < 2:
             continue
-        results = sequence(str(mocap_clip), a, b, curve)
-        for n, r in enumerate(results, start=1):
+        kept = 0  # the largest count so far placed without relaxation
+        for n in _counts(N, curve):
+            r = P.partition_tsume(iv, n, P.InbetweenSettings(curve=curve), weights=W)
             where = f"{mocap_clip.name} [{a}, {b}] n={n} {curve}"
             cases += 1
             f = r.frames
-            assert r.count == n and len(f) == n + 2, where
+            assert r.requested == n and len(f) == r.count + 2, where
             assert f[0] == 0 and f[-1] == N and np.all(np.diff(f) > 0), where
             assert abs(r.distances.sum() - 1.0) < 1e-9, where
-            np.testing.assert_allclose(r.distances, P.segment_distances(iv, f, curve, weights=W), atol=1e-12)
+            np.testing.assert_array_equal(r.distances, P.segment_distances(iv, f, curve, weights=W))
             sh = r.fastest_segment
             assert f[sh] < r.fastest_frame <= f[sh + 1], where
-            assert (r.c1, r.c2) == P.spacing_conditions(r.distances, sh), where
-            if r.c1 and r.c2:
-                assert r.infeasible == "none", where
+            # The guarantee, at every count: C1, C2 and the not-extreme bound on the exact D.
+            assert P.spacing_conditions(r.distances, sh) == (True, True), where
+            assert P.adjacent_ratio(r.distances) <= 3.0 * (1 + 1e-9), where
+            assert r.c1 and r.c2 and r.ratio_ok, where
+            if r.relaxation == "none":
+                assert r.count == n, where
+                kept = n
                 continue
-            # The guarantee: C1/C2 may fail only when every frame is chosen (nothing can move).
-            assert r.infeasible == "no_freedom" and n == N - 1, (
-                f"{where}: C1/C2 not met ({r.infeasible}) at {N / (n + 1):.1f} frames per segment")
+            # Relaxed: fewer, said so, only where the count leaves few frames per segment, and
+            # to no fewer than a smaller count already kept (the relaxation searches down).
+            assert r.relaxation == "fewer" and r.count < n, where
+            assert N / (n + 1) < 8.0, f"{where}: relaxed to {r.count}"
+            assert r.count >= kept, f"{where}: relaxed to {r.count}, {kept} was kept"
     assert cases > 0
+
+
+def test_surrogate_is_close_to_the_exact_distances(mocap_clip: Path):
+    """At the solution, the chord surrogate normalized on the placement itself (what the
+    solver programmes on after calibrating, Catmull-Rom) is within 1e-2 of the exact D, and
+    within 5% of each segment's D (measured: 4.5e-3 and 1.9% at most)."""
+    for a, b, iv, W in intervals(mocap_clip):
+        N = b - a
+        if N < 4:
+            continue
+        for n in sorted({1, 2, 3, max(1, max_count(N) // 2)}):
+            if n > N - 1:
+                continue
+            r = P.partition_tsume(iv, n, weights=W)
+            chords = np.linalg.norm(np.diff(iv[r.frames], axis=0), axis=2)
+            total = chords.sum(0)
+            ok = (W > 0) & (total > 1e-12)
+            approx = (chords[:, ok] / total[ok] * W[ok]).sum(1) / W[ok].sum()
+            where = f"{mocap_clip.name} [{a}, {b}] n={n}"
+            assert np.abs(approx - r.distances).max() < 1e-2, where
+            assert (np.abs(approx - r.distances) / r.distances).max() < 0.05, where
 
 
 def test_distances_agree_with_accurate_curve_lengths(mocap_clip: Path):
@@ -162,8 +171,7 @@ def test_distances_agree_with_accurate_curve_lengths(mocap_clip: Path):
         if N < 4:
             continue
         n = min(3, N - 1)
-        seq = sequence(str(mocap_clip), a, b)
-        f = seq[n - 1].frames if len(seq) >= n else P.partition_tsume(iv, n, weights=W).frames
+        f = P.partition_tsume(iv, n, P.InbetweenSettings(curve="natural_cubic"), weights=W).frames
         D = np.zeros(len(f) - 1)
         wsum = 0.0
         for j in range(iv.shape[1]):
@@ -174,35 +182,14 @@ def test_distances_agree_with_accurate_curve_lengths(mocap_clip: Path):
                 continue
             D += W[j] * lengths / lengths.sum()
             wsum += W[j]
-        np.testing.assert_allclose(P.segment_distances(iv, f, weights=W), D / wsum, rtol=1e-9, atol=1e-12)
-
-
-def test_even_spacing_within_tolerance_where_frames_allow(mocap_clip: Path):
-    for a, b, iv, W in intervals(mocap_clip):
-        N = b - a
-        if N < 3:
-            continue
-        top = max_count(N)
-        for n in sorted({1, 2, max(1, top // 2), top}):
-            if n > N - 1:
-                continue
-            r = P.partition_even(iv, n, P.InbetweenSettings(spacing="even"), weights=W)
-            where = f"{mocap_clip.name} [{a}, {b}] n={n}"
-            assert np.all(np.diff(r.frames) > 0) and r.frames[-1] == N, where
-            rho = r.even_resolution
-            # ρ >= 1: one frame carries more than a mean segment, whole frames guarantee nothing.
-            bound = np.inf if rho >= 1 else max(0.1, (1 + rho) / (1 - rho) - 1)
-            assert r.even_spread <= bound + 1e-9, f"{where}: spread {r.even_spread:.3f}, resolution {rho:.3f}"
-            assert r.even_ok == (r.even_spread <= 0.1), where
+        np.testing.assert_allclose(P.segment_distances(iv, f, "natural_cubic", weights=W), D / wsum, rtol=1e-9,
+                                   atol=1e-12)
 
 
 def test_even_spacing_is_the_best_whole_frames_allow_for_one_and_two_inbetweens(mocap_clip: Path):
     """Against exhaustive search (every placement of n = 1, and of n = 2 on intervals of at
-    most 90 frames): even spacing's max D / min D − 1 is within 0.02 of the smallest any
-    placement reaches (the search ranks placements by the estimate of D, within about 1e-2
-    of D on a natural cubic, see partition.cpp), and it is within 10% wherever some
-    placement is within 9%. Measured: 154 of the 156 cases are the optimum; the other two are
-    2.6% against 1.6% and 2.0%."""
+    most 90 frames, Catmull-Rom): even spacing's max D / min D − 1 is within 0.02 of the
+    smallest any placement reaches, and within 10% wherever some placement is within 9%."""
     for a, b, iv, W in intervals(mocap_clip):
         N = b - a
         for n in (1, 2):
@@ -214,7 +201,7 @@ def test_even_spacing_is_the_best_whole_frames_allow_for_one_and_two_inbetweens(
             else:
                 placements = [[0, k, l, N] for k in range(1, N - 1) for l in range(k + 1, N)]
             best = min(float(D.max() / D.min() - 1.0)
-                       for D in (P.segment_distances(iv, L, "natural_cubic", weights=W) for L in placements))
+                       for D in (P.segment_distances(iv, L, "catmull_rom", weights=W) for L in placements))
             where = f"{mocap_clip.name} [{a}, {b}] n={n}: spread {r.even_spread:.4f}, best {best:.4f}"
             assert r.even_spread <= best + 0.02, where
             if best <= 0.09:
@@ -234,11 +221,6 @@ def test_automatic_count_respects_slots_and_threshold(mocap_clip: Path):
             continue
         assert r.cap_hit == (r.dtw_error > s.dtw_threshold), where
         # The error the count was chosen by is rebuild_error's (the core's DTW is pruned).
-        assert r.dtw_error == P.rebuild_error(iv, r.frames), where
-        if r.count >= 1:
-            # The automatic count's frames are those of the tsume sequence at that count.
-            np.testing.assert_array_equal(r.frames, sequence(str(mocap_clip), a, b)[r.count - 1].frames)
-        if r.count >= 2:
-            # The count before was not good enough (the count is the first that is).
-            prev = sequence(str(mocap_clip), a, b)[r.count - 2]
-            assert P.rebuild_error(iv, prev.frames) > s.dtw_threshold, where
+        assert r.dtw_error == P.rebuild_error(iv, r.frames, s.curve), where
+        assert r.c1 and r.c2 and r.ratio_ok, where
+        assert r.relaxation == "none" and r.count == r.requested, where

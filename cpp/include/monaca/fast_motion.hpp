@@ -1,12 +1,31 @@
 // Fast motion (spec §3.5, paper §5.3): (a) omission of the fastest part of an interval,
 // (b) obake (ghost) drawings inside the omitted span, (c) tame/tsume — the drawings before
 // and after the omitted span spaced to decelerate into and out of it.
+//
+// A fast interval's in-betweens come from the solver of partition.hpp (the same programme,
+// objective and verdict loop) under the fast rule. Its conditions on D per segment, with h
+// the omitted segment [a, b] (decisions, reading §5.3):
+//   (F1) a < k_h ≤ b: the span holds the fastest step, and D_h > omission (Eq. (3): "最大
+//        距離区間をより大きく確保…d_{l_h}/Σd > thr_h"), and D_h is at least each neighbour;
+//   (F2) tame and tsume: D does not increase in time before the span (D_0 ≥ … ≥ D_{h−1}:
+//        the motion slows into the burst) nor after it (D_{h+1} ≥ … ≥ D_n: it slows into the
+//        end key): "減速するようにツメ割り";
+//   (F3) the not-extreme bound (max_adjacent_ratio) between adjacent segments of each part;
+//        the span's own ends are exempt (the omission is the jump);
+//   (F4) the in-betweens that do not bound the span are split between the parts in
+//        proportion to the parts' durations, within one ("前後のポーズ数は、対応するフレーム長が
+//        なるべく均等に分割されるように"); dropped if no placement meets F1–F4
+//        (Relaxation::FreeAllocation); if none meets F1–F3 with the count, the rule is not
+//        applied (FastMotionResult::applied).
+// The objective is the stepped error over the whole interval, the span included, so the span
+// is as short as Eq. (3) allows (the paper widens the maximum segment only until Eq. (3)
+// holds). Fast intervals use this rule in either spacing mode: the techniques are a spacing
+// of their own.
 #pragma once
 
 #include "monaca/partition.hpp"
 #include "monaca/types.hpp"
 
-#include <optional>
 #include <vector>
 
 namespace monaca {
@@ -20,8 +39,7 @@ struct FastMotionSettings {
     /// second condition keeps a walk's quickest step from counting as a fast action.
     double threshold = 0.75;
     double min_speed = 1.5;
-    /// Eq. (3): the omitted (maximum) segment is widened until d_max / Σd > omission;
-    /// range [0, 1). 0 keeps the tsume-wari partition as it is.
+    /// Eq. (3): the omitted segment's share of D must exceed this; range [0, 1).
     double omission = 0.5;
     /// Obake drawings per omitted span, range [0, 4].
     int obake = 1;
@@ -45,25 +63,28 @@ struct FastMotionResult {
     int omitted_segment = 0;        ///< index of the segment [a, b] in `frames`
     std::vector<int> obake;         ///< local frames of obake, strictly inside (a, b), increasing
     double omitted_share = 0.0;     ///< D of the omitted segment (Eq. (3)'s left side)
-    bool share_reached = true;      ///< Eq. (3) holds (false only if the span reached both keys)
-    int layouts = 0;                ///< full re-layouts (Algorithm 2 on both sides) it took
+    int count = 0;                  ///< in-betweens (obake not counted), and the number asked
+    int requested = 0;
+    Relaxation relaxation = Relaxation::None;
+    bool conditions = true;         ///< F1–F3 hold on `distances`
+    /// False when no placement of the `count` in-betweens meets F1–F3 (no span around k_h
+    /// reaches Eq. (3)'s share on the curves through its ends with that many drawings, as in a
+    /// motion of even speed, which is no burst to omit): the interval is then drawn as an
+    /// ordinary one (the pipeline says so) rather than with fewer drawings around a long
+    /// omission. The fast techniques are the paper's emphasis of a burst, so they are what
+    /// gives way, not the count.
+    bool applied = true;
+    int passes = 0;                 ///< solver passes (partition.hpp)
+    double margin = 0.0;
 };
 
 /// Applies (a)–(c) to one interval's 2D trajectories (local frames 0..N) with `count`
-/// in-betweens (the obake come on top). Starting from the tsume-wari maximum segment around
-/// the fastest frame, the span is widened one frame at a time toward the faster neighbour
-/// until Eq. (3) holds; the in-betweens not bounding the span are shared between the parts
-/// before and after it in proportion to their durations (paper: "対応するフレーム長がなるべく
-/// 均等に分割されるように") and placed by Algorithm 2 so that both parts decelerate in time
-/// ("減速するようにツメ割り"): before the span D shrinks toward it (the motion slows into the
-/// burst, "tame"), after it D shrinks toward the end key ("tsume"). Obake are chosen like Eq. (2): the frame of the span farthest
-/// from both its ends, recursively in the widest remaining gap. Bounded by N widening steps.
-/// `tsume` (optional) is the interval's tsume-wari partition for `count` when the caller
-/// already has it (the pipeline does), so it is not computed again.
-FastMotionResult apply_fast_motion(const Positions2D& interval, int count,
-                                   const FastMotionSettings& settings,
+/// in-betweens (the obake come on top): the solver places the drawings under F1–F4, then
+/// the obake are chosen like Eq. (2): the frame of the span farthest from both its ends,
+/// recursively in the widest remaining gap. `applied` says whether it could. `fastest` < 0: k_h = fastest_frame(interval).
+/// Throws SettingsError for invalid settings, InputError for fewer than two frames.
+FastMotionResult apply_fast_motion(const Positions2D& interval, int count, const FastMotionSettings& settings,
                                    const InbetweenSettings& inbetween_settings,
-                                   const std::vector<double>& weights = {},
-                                   const InbetweenResult* tsume = nullptr);
+                                   const std::vector<double>& weights = {}, int fastest = -1);
 
 }  // namespace monaca

@@ -43,6 +43,10 @@ struct IntervalSchedule {
     std::string curve = "natural_cubic";
     std::string hold = "start";
     bool count_capped = false;             // the automatic count was stopped by the koma slots
+    // The in-betweens asked for (fixed, or the automatic count's choice) and why fewer were
+    // placed ("none", "fewer", "budget", "free_allocation": partition.hpp's Relaxation).
+    int requested = 0;
+    std::string relaxation = "none";
 };
 
 struct Cut {

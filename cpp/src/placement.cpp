@@ -1,0 +1,641 @@
+// The in-between solver's dynamic programme (partition.hpp states the objective, the
+// constraints and the complexity; this file is the how).
+//
+// State: the last segment (i, j) of a partial placement from frame 0, per layer m (the number
+// of segments so far) and phase (the fast rule's before / span / after). A transition adds
+// the segment (j, k); the rule bounds the surrogate D̃(i, j) of the previous segment by a
+// window [x·lo, x·hi] around x = D̃(j, k) — rising, falling, span or after, each with the
+// margin μ on its inequalities. For a fixed j both the candidates i (sorted by D̃(i, j)) and
+// the successors k (sorted by D̃(j, k)) are visited in increasing order and the window moves
+// monotonically, so the best predecessor of every successor is a sliding-window minimum
+// (a monotone deque): O(B) per j and transition instead of O(B²). The segments' D̃ need not
+// be monotone in the frames; only their order is used.
+#include "placement.hpp"
+
+#include "monaca/error.hpp"
+
+#include "kernel.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numeric>
+#include <unordered_map>
+
+namespace monaca {
+namespace detail {
+namespace {
+
+// Budgets of one pass (spec §3.5: cost bounded whatever the interval): states are
+// layers × phases × candidates × band (2 bytes of backpointer each: 12 MB at most), table
+// entries candidates × band (12 bytes each: 18 MB at most). A pass that does not fit with
+// every frame a candidate takes every g-th frame, the smallest g that fits, and then refines
+// at every frame around that grid's solution; only where even that does not fit (hundreds of
+// in-betweens in one interval) are segments limited to a band of at least kBandFactor × the
+// mean segment.
+constexpr double kStateBudget = 6e6;
+constexpr double kTableBudget = 1.5e6;
+constexpr double kBandFactor = 8.0;
+constexpr int kMaxBand = (1 << 14) - 1;  // offsets take 14 bits of a backpointer, the phase 2
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr double kSlack = 1e-12;  // absolute slack on the windows (D̃ sums to about 1)
+
+// 4-point Gauss–Legendre on [0, 1]: the curve models' segment lengths (a surrogate, exact to
+// a few 1e-4 on the smooth segments between two drawings; the verdict is the exact D's).
+constexpr int kGaussPoints = 4;
+constexpr double kGaussX[kGaussPoints] = {0.06943184420297371, 0.33000947820757187, 0.6699905217924281,
+                                          0.9305681557970262};
+constexpr double kGaussW[kGaussPoints] = {0.17392742256872692, 0.3260725774312731, 0.3260725774312731,
+                                          0.17392742256872692};
+
+enum Phase { kBefore = 0, kSpan = 1, kAfter = 2 };
+
+std::uint64_t trajectory_hash(const Positions2D& p, int joint) {
+    std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the coordinates' bytes
+    for (int f = 0; f < p.num_frames; ++f) {
+        const Vec2& v = p.at(f, joint);
+        unsigned char bytes[sizeof(Vec2)];
+        std::memcpy(bytes, &v, sizeof bytes);
+        for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ull;
+    }
+    return h;
+}
+
+bool same_trajectory(const Positions2D& p, int a, int b) {
+    for (int f = 0; f < p.num_frames; ++f)
+        if (std::memcmp(&p.at(f, a), &p.at(f, b), sizeof(Vec2)) != 0) return false;
+    return true;
+}
+
+}  // namespace
+
+PlacementSolver::PlacementSolver(const Positions2D& p, const std::vector<double>& W, CurveType curve)
+    : N_(p.num_frames - 1), curve_(curve) {
+    const int J = p.num_joints, F = p.num_frames;
+    // Lanes: D is linear in W and the objective in the joint count, so joints whose whole
+    // trajectory is the same to the bit (BVH zero-offset joints; CMU's 31 joints are 21
+    // distinct) are one lane with their weights and multiplicity added.
+    std::vector<int> lane_of(static_cast<std::size_t>(J), -1), representative;
+    std::unordered_map<std::uint64_t, std::vector<int>> by_hash;
+    for (int j = 0; j < J; ++j) {
+        std::vector<int>& same = by_hash[trajectory_hash(p, j)];
+        for (int lane : same)
+            if (same_trajectory(p, representative[static_cast<std::size_t>(lane)], j)) {
+                lane_of[static_cast<std::size_t>(j)] = lane;
+                break;
+            }
+        if (lane_of[static_cast<std::size_t>(j)] < 0) {
+            lane_of[static_cast<std::size_t>(j)] = static_cast<int>(representative.size());
+            same.push_back(lane_of[static_cast<std::size_t>(j)]);
+            representative.push_back(j);
+        }
+    }
+    lanes_ = static_cast<int>(representative.size());
+    weight_.assign(static_cast<std::size_t>(lanes_), 0.0);
+    multiplicity_.assign(static_cast<std::size_t>(lanes_), 0.0);
+    for (int j = 0; j < J; ++j) {
+        const std::size_t lane = static_cast<std::size_t>(lane_of[static_cast<std::size_t>(j)]);
+        weight_[lane] += W.empty() ? 1.0 : W[static_cast<std::size_t>(j)];
+        multiplicity_[lane] += 1.0;
+    }
+    const std::size_t L = static_cast<std::size_t>(lanes_);
+    x_.resize(static_cast<std::size_t>(F) * L);
+    y_.resize(static_cast<std::size_t>(F) * L);
+    s1x_.assign(static_cast<std::size_t>(F + 1) * L, 0.0);
+    s1y_.assign(static_cast<std::size_t>(F + 1) * L, 0.0);
+    s2_.assign(static_cast<std::size_t>(F) + 1, 0.0);
+    c2_.assign(static_cast<std::size_t>(F), 0.0);
+    for (int f = 0; f < F; ++f) {
+        double sq = 0.0;
+        for (std::size_t q = 0; q < L; ++q) {
+            const Vec2& v = p.at(f, representative[q]);
+            x_[f * L + q] = v.x;
+            y_[f * L + q] = v.y;
+            s1x_[(f + 1) * L + q] = s1x_[f * L + q] + v.x;
+            s1y_[(f + 1) * L + q] = s1y_[f * L + q] + v.y;
+            sq += multiplicity_[q] * (v.x * v.x + v.y * v.y);
+        }
+        c2_[static_cast<std::size_t>(f)] = sq;
+        s2_[static_cast<std::size_t>(f) + 1] = s2_[static_cast<std::size_t>(f)] + sq;
+    }
+}
+
+// Σ_{t=a..b} Σ_joints |C(t) − C(c)|², from the prefix sums.
+double PlacementSolver::block_cost(int a, int b, int c) const {
+    if (b < a) return 0.0;
+    const std::size_t L = static_cast<std::size_t>(lanes_);
+    const double* ax = &s1x_[static_cast<std::size_t>(a) * L];
+    const double* bx = &s1x_[static_cast<std::size_t>(b + 1) * L];
+    const double* ay = &s1y_[static_cast<std::size_t>(a) * L];
+    const double* by = &s1y_[static_cast<std::size_t>(b + 1) * L];
+    const double* cx = &x_[static_cast<std::size_t>(c) * L];
+    const double* cy = &y_[static_cast<std::size_t>(c) * L];
+    double cross = 0.0;
+    for (std::size_t q = 0; q < L; ++q) cross += multiplicity_[q] * (cx[q] * (bx[q] - ax[q]) + cy[q] * (by[q] - ay[q]));
+    const double v = (s2_[static_cast<std::size_t>(b) + 1] - s2_[static_cast<std::size_t>(a)]) - 2.0 * cross +
+                     static_cast<double>(b - a + 1) * c2_[static_cast<std::size_t>(c)];
+    return std::max(0.0, v);
+}
+
+// The objective of a segment (spec §3.5 "the most faithful"): its frames are shown by the
+// nearer of its two drawings in source time; the squared distance to it, summed. Summed over
+// segments it bounds the stepped DTW error that quality.py reports (which may also choose
+// the split), and it is additive, which the programme needs.
+double PlacementSolver::objective(int fi, int fj) const {
+    const int mid = (fi + fj) / 2;
+    return block_cost(fi + 1, mid, fi) + block_cost(mid + 1, fj - 1, fj);
+}
+
+double PlacementSolver::stepped_cost(const std::vector<int>& frames) const {
+    double sum = 0.0;
+    for (std::size_t s = 0; s + 1 < frames.size(); ++s) sum += objective(frames[s], frames[s + 1]);
+    return sum;
+}
+
+// D̃ of the segment (fi, fj): Σ over lanes of norm · the segment's length in the model.
+double PlacementSolver::surrogate(int fi, int fj) const {
+    const std::size_t L = static_cast<std::size_t>(lanes_);
+    double sum = 0.0;
+    if (model_ == Model::Chord) {
+        // The hot loop of the tables: contiguous lanes, vectorized (-fno-math-errno).
+        const double* xi = &x_[static_cast<std::size_t>(fi) * L];
+        const double* xj = &x_[static_cast<std::size_t>(fj) * L];
+        const double* yi = &y_[static_cast<std::size_t>(fi) * L];
+        const double* yj = &y_[static_cast<std::size_t>(fj) * L];
+        for (std::size_t q = 0; q < L; ++q) {
+            const double dx = xj[q] - xi[q], dy = yj[q] - yi[q];
+            sum += norm_[q] * std::sqrt(dx * dx + dy * dy);
+        }
+        return sum;
+    }
+    for (std::size_t q = 0; q < L; ++q)
+        if (norm_[q] > 0.0) sum += norm_[q] * lane_length(fi, fj, q);
+    return sum;
+}
+
+// One lane's segment (fi, fj) in the model.
+double PlacementSolver::lane_length(int fi, int fj, std::size_t q) const {
+    const std::size_t L = static_cast<std::size_t>(lanes_);
+    const std::size_t i = static_cast<std::size_t>(fi) * L + q, j = static_cast<std::size_t>(fj) * L + q;
+    const double dx = x_[j] - x_[i], dy = y_[j] - y_[i];
+    if (model_ == Model::Chord) return std::sqrt(dx * dx + dy * dy);
+    double len = 0.0;
+    if (model_ == Model::NaturalSpline) {
+        // The natural cubic between the two frames with the calibrating spline's second
+        // derivatives there: dP/ds = ΔP + h²/6 ((1 − 3(1−s)²) M_i + (3s² − 1) M_j).
+        const double h2 = static_cast<double>(fj - fi) * static_cast<double>(fj - fi) / 6.0;
+        for (int g = 0; g < kGaussPoints; ++g) {
+            const double s = kGaussX[g], u = 1.0 - s;
+            const double a = h2 * (1.0 - 3.0 * u * u), b = h2 * (3.0 * s * s - 1.0);
+            const double vx = dx + a * fx_[i] + b * fx_[j], vy = dy + a * fy_[i] + b * fy_[j];
+            len += kGaussW[g] * std::sqrt(vx * vx + vy * vy);
+        }
+        return len;
+    }
+    // Catmull-Rom: the centripetal Hermite segment (curves.hpp) whose tangents per grid unit
+    // are the calibrating curve's there, scaled by this segment's own step du = |ΔP|^0.5:
+    // dP/ds = 6s(1 − s) ΔP + (3s² − 4s + 1) du m_i + (3s² − 2s) du m_j.
+    const double du = std::sqrt(std::sqrt(dx * dx + dy * dy));
+    for (int g = 0; g < kGaussPoints; ++g) {
+        const double s = kGaussX[g];
+        const double c = 6.0 * s * (1.0 - s), a = du * (3.0 * s * s - 4.0 * s + 1.0), b = du * (3.0 * s * s - 2.0 * s);
+        const double vx = c * dx + a * fx_[i] + b * fx_[j], vy = c * dy + a * fy_[i] + b * fy_[j];
+        len += kGaussW[g] * std::sqrt(vx * vx + vy * vy);
+    }
+    return len;
+}
+
+// Surrogate (spec §3.5 decision): D̃ of a segment is the weighted sum over joints of its
+// length in a model of the curve, normalized per joint by that model's total over a
+// calibrating placement. The chord (Catmull-Rom and linear: a centripetal Catmull-Rom
+// segment is close to its chord; measured on the shared clips, within 5e-4 of the exact D
+// at the solution in the median, 4.5e-3 at most) is the cheap model of a first pass; a
+// recalibration models the curve itself: the cubic through the segment's two frames with the
+// calibrating curve's field there, interpolated linearly between its knots (natural cubic:
+// the second derivatives, which a natural spline interpolates linearly; Catmull-Rom: the
+// tangents). At the calibrating placement that is the curve's own segment, so the surrogate
+// is exact there and accurate near it: the natural spline, whose segments overshoot where the
+// knot spacing changes, and long Catmull-Rom segments (few in-betweens, even spacing) need it.
+void PlacementSolver::calibrate(const std::vector<int>& frames, bool curve_model) {
+    const std::size_t L = static_cast<std::size_t>(lanes_), F = static_cast<std::size_t>(N_) + 1;
+    const int m = static_cast<int>(frames.size()) - 1;
+    model_ = Model::Chord;
+    if (curve_model && m >= 2 && curve_ != CurveType::Linear)
+        model_ = curve_ == CurveType::NaturalCubic ? Model::NaturalSpline : Model::CatmullRom;
+    if (model_ != Model::Chord) {
+        fx_.assign(F * L, 0.0);
+        fy_.assign(F * L, 0.0);
+        std::vector<double> knots(frames.begin(), frames.end());
+        std::vector<Vec2> pts(frames.size()), field;
+        std::vector<Cubic<Vec2>> cubics;
+        CubicScratch<Vec2> scratch;
+        for (std::size_t q = 0; q < L; ++q) {
+            for (std::size_t k = 0; k < frames.size(); ++k)
+                pts[k] = Vec2(x_[static_cast<std::size_t>(frames[k]) * L + q], y_[static_cast<std::size_t>(frames[k]) * L + q]);
+            if (model_ == Model::NaturalSpline) {
+                natural_second_derivatives(knots.data(), pts.data(), m, field, scratch.cprime, scratch.rprime);
+            } else {
+                build_cubics(CurveType::CatmullRom, knots.data(), pts.data(), m + 1, cubics, scratch);
+                field = scratch.tangent;  // per grid unit u, as build_cubics leaves them
+            }
+            for (int seg = 0; seg < m; ++seg)
+                for (int f = frames[seg]; f <= frames[seg + 1]; ++f) {
+                    const double u = static_cast<double>(f - frames[seg]) / (frames[seg + 1] - frames[seg]);
+                    const Vec2 v = (1.0 - u) * field[seg] + u * field[seg + 1];
+                    fx_[static_cast<std::size_t>(f) * L + q] = v.x;
+                    fy_[static_cast<std::size_t>(f) * L + q] = v.y;
+                }
+        }
+    }
+    // The model's total per lane over the placement.
+    norm_.assign(L, 0.0);
+    std::vector<double> total(L, 0.0);
+    for (std::size_t q = 0; q < L; ++q)
+        for (int seg = 0; seg < m; ++seg) total[q] += lane_length(frames[seg], frames[seg + 1], q);
+    double weight_sum = 0.0;
+    for (std::size_t q = 0; q < L; ++q)
+        if (weight_[q] > 0.0 && total[q] > 1e-12) weight_sum += weight_[q];
+    for (std::size_t q = 0; q < L; ++q)
+        if (weight_[q] > 0.0 && total[q] > 1e-12 && weight_sum > 0.0) norm_[q] = weight_[q] / (total[q] * weight_sum);
+    ++calibration_;
+}
+
+std::vector<int> PlacementSolver::path_quantiles(int n) const {
+    const std::size_t L = static_cast<std::size_t>(lanes_);
+    std::vector<double> Q(static_cast<std::size_t>(N_) + 1, 0.0), path(L, 0.0), total(L, 0.0);
+    for (int f = 1; f <= N_; ++f)
+        for (std::size_t q = 0; q < L; ++q) {
+            const std::size_t i = static_cast<std::size_t>(f) * L + q, h = i - L;
+            total[q] += std::hypot(x_[i] - x_[h], y_[i] - y_[h]);
+        }
+    double wsum = 0.0;
+    for (std::size_t q = 0; q < L; ++q)
+        if (weight_[q] > 0.0 && total[q] > 1e-12) wsum += weight_[q];
+    for (int f = 1; f <= N_; ++f) {
+        double v = 0.0;
+        for (std::size_t q = 0; q < L; ++q) {
+            const std::size_t i = static_cast<std::size_t>(f) * L + q, h = i - L;
+            path[q] += std::hypot(x_[i] - x_[h], y_[i] - y_[h]);
+            if (weight_[q] > 0.0 && total[q] > 1e-12) v += weight_[q] * path[q] / total[q];
+        }
+        Q[static_cast<std::size_t>(f)] = wsum > 0.0 ? v / wsum : static_cast<double>(f) / N_;
+    }
+    std::vector<int> frames{0};
+    for (int s = 1; s <= n; ++s) {
+        const double target = static_cast<double>(s) / (n + 1);
+        int f = static_cast<int>(std::lower_bound(Q.begin(), Q.end(), target) - Q.begin());
+        f = std::clamp(f, frames.back() + 1, N_ - (n - s) - 1);
+        frames.push_back(f);
+    }
+    frames.push_back(N_);
+    return frames;
+}
+
+bool PlacementSolver::resolution(int max_layers, int phases, int& g, int& B) const {
+    const double per_layer = kStateBudget / (static_cast<double>(max_layers) * phases);
+    for (int pass = 0; pass < 2; ++pass)
+        for (g = 1;; ++g) {
+            const int M = (N_ + g - 1) / g + 1;
+            if (M - 1 < max_layers) break;  // fewer grid steps than segments
+            const double Bmax = std::min({per_layer / M, kTableBudget / M, static_cast<double>(kMaxBand)});
+            if (pass == 0 && M - 1 <= Bmax) {  // every segment of the grid
+                B = M - 1;
+                return true;
+            }
+            if (pass == 1 && Bmax >= 1.0 && Bmax >= std::ceil(kBandFactor * (M - 1) / max_layers)) {
+                B = static_cast<int>(Bmax);
+                return true;
+            }
+        }
+    return false;
+}
+
+bool PlacementSolver::fits(int max_layers, int phases) const {
+    int g = 1, B = 1;
+    return max_layers >= 1 && resolution(max_layers, phases, g, B);
+}
+
+bool PlacementSolver::same_resolution(int max_layers) const {
+    int g = 1, B = 1;
+    return !refined_ && max_layers <= max_layers_ && resolution(max_layers, phases_, g, B) && g == g_ && B == B_;
+}
+
+void PlacementSolver::build_tables() {
+    const bool even = rule_.kind == SpacingRule::Kind::Even;
+    // The even objective depends on its target share (one table per count asked).
+    const int kind = even ? 1 + rule_.count : 0;
+    const double target = even && rule_.count >= 0 ? 1.0 / (rule_.count + 1) : 0.0;
+    const auto even_cost = [target](double d) {
+        if (!(target > 0.0)) return d * d;  // Σ D², least when equal for any count (Σ D ≈ 1)
+        const double x = d / target - 1.0, x2 = x * x;
+        return x2 * x2 * x2 * x2;  // (D/target − 1)^8: the largest deviation dominates
+    };
+    const bool same_grid = t_.built_grid == t_.grid_id && t_.built_B == B_;
+    const bool d_valid = same_grid && t_.built_calibration == calibration_;
+    const bool obj_valid = same_grid && t_.built_kind == kind && (!even || d_valid);
+    if (d_valid && obj_valid) return;
+    const std::size_t MB = static_cast<std::size_t>(M_) * B_;
+    if (!same_grid) {
+        t_.d.assign(MB, 0.0f);
+        t_.ds.assign(MB, 0.0f);
+        t_.obj.assign(MB, 0.0f);
+        t_.in.assign(MB, 0);
+        t_.out.assign(MB, 0);
+    }
+    // Segments by their start i (t_.ds, t_.obj: what a transition from i reads, in one row) and
+    // by their end j (t_.d: what the candidates of j are sorted by).
+    for (int i = 0; i + 1 < M_; ++i) {
+        const int fi = t_.frame[static_cast<std::size_t>(i)];
+        const int count = std::min(B_, M_ - 1 - i);
+        for (int t = 0; t < count; ++t) {
+            const int j = i + t + 1, fj = t_.frame[static_cast<std::size_t>(j)];
+            const std::size_t at = static_cast<std::size_t>(i) * B_ + t;
+            if (!d_valid) {
+                t_.ds[at] = static_cast<float>(surrogate(fi, fj));
+                t_.d[static_cast<std::size_t>(j) * B_ + t] = t_.ds[at];
+            }
+            if (!obj_valid) t_.obj[at] = even ? static_cast<float>(even_cost(t_.ds[at])) : static_cast<float>(objective(fi, fj));
+        }
+    }
+    if (!d_valid)
+        for (int j = 0; j < M_; ++j) {
+            std::uint16_t* in = &t_.in[static_cast<std::size_t>(j) * B_];
+            const int n_in = std::min(B_, j);
+            std::iota(in, in + n_in, std::uint16_t{0});
+            const float* dj = &t_.d[static_cast<std::size_t>(j) * B_];
+            std::stable_sort(in, in + n_in, [dj](std::uint16_t a, std::uint16_t b) { return dj[a] < dj[b]; });
+            std::uint16_t* out = &t_.out[static_cast<std::size_t>(j) * B_];
+            const int n_out = std::min(B_, M_ - 1 - j);
+            std::iota(out, out + n_out, std::uint16_t{0});
+            const float* sj = &t_.ds[static_cast<std::size_t>(j) * B_];
+            std::stable_sort(out, out + n_out, [sj](std::uint16_t a, std::uint16_t b) { return sj[a] < sj[b]; });
+        }
+    t_.built_grid = t_.grid_id;
+    t_.built_B = B_;
+    t_.built_calibration = calibration_;
+    t_.built_kind = kind;
+}
+
+bool PlacementSolver::begin(const SpacingRule& rule, int max_layers, double margin) {
+    const int phases = rule.kind == SpacingRule::Kind::Fast ? 3 : 1;
+    int g = 1, B = 1;
+    if (max_layers < 1 || !resolution(max_layers, phases, g, B)) return false;
+    const int M = (N_ + g - 1) / g + 1;
+    std::vector<int> frames(static_cast<std::size_t>(M));
+    for (int u = 0; u < M; ++u) frames[static_cast<std::size_t>(u)] = std::min(u * g, N_);
+    frames.back() = N_;
+    start(rule, max_layers, margin, std::move(frames), B, g, false);
+    return true;
+}
+
+bool PlacementSolver::refine(const SpacingRule& rule, const Placement& coarse, double margin, int window) {
+    const int layers = static_cast<int>(coarse.frames.size()) - 1;
+    const int phases = rule.kind == SpacingRule::Kind::Fast ? 3 : 1;
+    // Every frame within ±w of an inner knot of the grid's solution, w < g; the widest window
+    // that fits the budgets. A segment joins the windows of two neighbouring knots.
+    for (int w = window; w >= 1; --w) {
+        std::vector<int> frames{0, N_};
+        for (int s = 1; s < layers; ++s)
+            for (int f = coarse.frames[static_cast<std::size_t>(s)] - w; f <= coarse.frames[static_cast<std::size_t>(s)] + w; ++f)
+                if (f > 0 && f < N_) frames.push_back(f);
+        std::sort(frames.begin(), frames.end());
+        frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+        const int M = static_cast<int>(frames.size());
+        const int B = std::min(M - 1, 2 * (2 * w + 1));
+        if (static_cast<double>(layers) * phases * M * B > kStateBudget || static_cast<double>(M) * B > kTableBudget)
+            continue;
+        start(rule, layers, margin, std::move(frames), B, 1, true);
+        extend(layers);
+        refined_ = true;
+        return true;
+    }
+    return false;
+}
+
+void PlacementSolver::start(const SpacingRule& rule, int max_layers, double margin, std::vector<int> frames, int B,
+                            int g, bool refining) {
+    rule_ = rule;
+    margin_ = margin;
+    phases_ = rule.kind == SpacingRule::Kind::Fast ? 3 : 1;
+    // Grid passes and window passes keep tables of their own, so that the grid's objective,
+    // which no calibration changes, survives the window passes between two attempts.
+    const bool window = refining;
+    if (window != window_tables_) {
+        std::swap(t_, other_);
+        window_tables_ = window;
+    }
+    if (frames != t_.frame) {
+        t_.frame = std::move(frames);
+        t_.grid_id = ++grid_ids_;
+    }
+    g_ = g;
+    B_ = B;
+    M_ = static_cast<int>(t_.frame.size());
+    refined_ = false;
+    build_tables();
+    max_layers_ = max_layers;
+    const std::size_t MB = static_cast<std::size_t>(M_) * B_;
+    cur_.assign(static_cast<std::size_t>(phases_) * MB, kInf);
+    back_.assign(static_cast<std::size_t>(max_layers) + 1, {});
+    terminal_.assign(static_cast<std::size_t>(max_layers) + 1, Terminal{kInf, -1, -1});
+    // Layer 1: the first segment (0, k).
+    const bool fast = rule_.kind == SpacingRule::Kind::Fast;
+    const double share = rule_.omission * (1.0 + margin_);
+    for (int k = 1; k <= std::min(B_, M_ - 1); ++k) {
+        const std::size_t at = static_cast<std::size_t>(k) - 1;  // the segment (0, k)
+        if (!fast) {
+            cur_[at] = t_.obj[at];
+        } else if (t_.frame[static_cast<std::size_t>(k)] < rule_.fastest) {
+            cur_[kBefore * MB + at] = t_.obj[at];
+        } else if (t_.ds[at] > share && (rule_.allocation < 0 || rule_.allocation >= (k < M_ - 1 ? 1 : 0))) {
+            cur_[kSpan * MB + at] = t_.obj[at];
+        }
+    }
+    layers_ = 1;
+    record_terminal();
+}
+
+void PlacementSolver::record_terminal() {
+    const std::size_t MB = static_cast<std::size_t>(M_) * B_;
+    const bool fast = rule_.kind == SpacingRule::Kind::Fast;
+    Terminal best{kInf, -1, -1};
+    const int j = M_ - 1;
+    for (int p = 0; p < phases_; ++p) {
+        if (fast && p == kBefore) continue;  // the span must come
+        for (int o = 0; o < std::min(B_, j); ++o) {
+            const float v = cur_[p * MB + static_cast<std::size_t>(j - o - 1) * B_ + o];
+            if (v < best.value) best = {v, p, o};
+        }
+    }
+    terminal_[static_cast<std::size_t>(layers_)] = best;
+}
+
+// by_end_[p][j·B + o] = cur_[p][(j − o − 1)·B + o]: the layer's states grouped by the frame
+// they end at, which is how the next layer reads them. Copied in tiles, so that both sides
+// stay in the cache (read one state at a time from cur_, the candidates of one j lie a row
+// apart each: a cache line and a page per state).
+void PlacementSolver::index_by_end() {
+    const std::size_t MB = static_cast<std::size_t>(M_) * B_;
+    by_end_.resize(cur_.size());
+    constexpr int kTile = 32;
+    for (int p = 0; p < phases_; ++p) {
+        const float* from = &cur_[static_cast<std::size_t>(p) * MB];
+        float* to = &by_end_[static_cast<std::size_t>(p) * MB];
+        for (int i0 = 0; i0 < M_; i0 += kTile)
+            for (int t0 = 0; t0 < B_; t0 += kTile)
+                for (int i = i0; i < std::min(i0 + kTile, M_); ++i) {
+                    const int t1 = std::min({t0 + kTile, B_, M_ - 1 - i});
+                    const float* row = from + static_cast<std::size_t>(i) * B_;
+                    for (int t = t0; t < t1; ++t) to[static_cast<std::size_t>(i + t + 1) * B_ + t] = row[t];
+                }
+    }
+}
+
+void PlacementSolver::extend(int layers) {
+    layers = std::min(layers, max_layers_);
+    const std::size_t MB = static_cast<std::size_t>(M_) * B_;
+    const bool fast = rule_.kind == SpacingRule::Kind::Fast;
+    const double mu = 1.0 + margin_;
+    const double ratio = rule_.max_ratio / mu;
+    const double share = rule_.omission * mu;
+    const double inf = std::numeric_limits<double>::infinity();
+    for (int m = layers_; m < layers; ++m) {
+        next_.assign(static_cast<std::size_t>(phases_) * MB, kInf);
+        std::vector<std::uint16_t>& back = back_[static_cast<std::size_t>(m) + 1];
+        back.assign(static_cast<std::size_t>(phases_) * MB, 0);
+        // One transition from the candidates of (phase `from`, end j): window [x·lo, x·hi] on
+        // D̃(i, j) for x = D̃(j, k); `allowed(k, x)` filters the successors.
+        auto transition = [&](int j, int from, int to, double lo_mul, double hi_mul, auto allowed) {
+            const std::size_t n = cand_d_.size();
+            std::size_t add = 0, head = 0, tail = 0;
+            deque_.resize(n);
+            const std::uint16_t* out = &t_.out[static_cast<std::size_t>(j) * B_];
+            const int n_out = std::min(B_, M_ - 1 - j);
+            for (int r = 0; r < n_out; ++r) {
+                const int t = out[r], k = j + t + 1;
+                const std::size_t at = static_cast<std::size_t>(j) * B_ + t;
+                const double x = t_.ds[at];
+                if (!allowed(k, x)) continue;
+                const double lo = x * lo_mul - kSlack, hi = hi_mul == inf ? inf : x * hi_mul + kSlack;
+                for (; add < n && cand_d_[add] <= hi; ++add) {
+                    while (tail > head && cand_f_[static_cast<std::size_t>(deque_[tail - 1])] >= cand_f_[add]) --tail;
+                    deque_[tail++] = static_cast<int>(add);
+                }
+                while (head < tail && cand_d_[static_cast<std::size_t>(deque_[head])] < lo) ++head;
+                if (head == tail) continue;
+                const std::size_t c = static_cast<std::size_t>(deque_[head]);
+                const float v = t_.obj[at] + cand_f_[c];
+                float& slot = next_[static_cast<std::size_t>(to) * MB + at];
+                if (v < slot) {
+                    slot = v;
+                    back[static_cast<std::size_t>(to) * MB + at] = static_cast<std::uint16_t>(cand_o_[c] | (from << 14));
+                }
+            }
+        };
+        index_by_end();
+        for (int j = m; j < M_ - 1; ++j) {
+            const int fj = t_.frame[static_cast<std::size_t>(j)];
+            for (int from = 0; from < phases_; ++from) {
+                // The fast rule's segments before the span end before k_h; the span and those
+                // after it end at k_h or later.
+                if (fast && (from == kBefore) != (fj < rule_.fastest)) continue;
+                // The reachable segments ending at j, in increasing D̃.
+                // Branch-free: whether a state is reachable is unpredictable.
+                const int n_in = std::min(B_, j);
+                cand_d_.resize(static_cast<std::size_t>(n_in));
+                cand_f_.resize(static_cast<std::size_t>(n_in));
+                cand_o_.resize(static_cast<std::size_t>(n_in));
+                const std::uint16_t* in = &t_.in[static_cast<std::size_t>(j) * B_];
+                const float* f = &by_end_[static_cast<std::size_t>(from) * MB + static_cast<std::size_t>(j) * B_];
+                const float* d = &t_.d[static_cast<std::size_t>(j) * B_];
+                std::size_t count = 0;
+                for (int r = 0; r < n_in; ++r) {
+                    const int o = in[r];
+                    const float v = f[o];  // the state (j − o − 1, j)
+                    cand_d_[count] = d[o];
+                    cand_f_[count] = v;
+                    cand_o_[count] = o;
+                    count += v < kInf;
+                }
+                if (count == 0) continue;
+                cand_d_.resize(count);
+                cand_f_.resize(count);
+                cand_o_.resize(count);
+                const auto any = [](int, double) { return true; };
+                switch (rule_.kind) {
+                    case SpacingRule::Kind::Tsume:
+                        // Rising into the segment containing k_h (C1, C2 with L_s < k_h ≤ L_{s+1}:
+                        // a segment ending before k_h precedes it), falling after it; adjacent
+                        // D̃ within the ratio bound.
+                        if (fj < rule_.fastest) transition(j, 0, 0, 1.0 / ratio, 1.0 / mu, any);
+                        else transition(j, 0, 0, mu, ratio, any);
+                        break;
+                    case SpacingRule::Kind::Even: transition(j, 0, 0, 0.0, inf, any); break;
+                    case SpacingRule::Kind::Fast:
+                        if (from == kBefore) {
+                            // Tame: D̃ shrinks toward the span; the span contains k_h, exceeds the
+                            // Eq. (3) share, is at least its neighbour, and splits the other
+                            // in-betweens by duration (when asked).
+                            transition(j, kBefore, kBefore, mu, ratio,
+                                       [&](int k, double) { return t_.frame[static_cast<std::size_t>(k)] < rule_.fastest; });
+                            transition(j, kBefore, kSpan, 0.0, 1.0 / mu, [&](int k, double x) {
+                                const int fk = t_.frame[static_cast<std::size_t>(k)];
+                                return fk >= rule_.fastest && x > share && allocation_ok(m, fj, fk);
+                            });
+                        } else if (from == kSpan) {
+                            transition(j, kSpan, kAfter, mu, inf, any);
+                        } else {
+                            transition(j, kAfter, kAfter, mu, ratio, any);  // tsume into the end key
+                        }
+                        break;
+                }
+            }
+        }
+        std::swap(cur_, next_);
+        layers_ = m + 1;
+        record_terminal();
+    }
+}
+
+// The fast rule's split of the in-betweens that do not bound the span (paper §5.3 (c):
+// "前後のポーズ数は、対応するフレーム長がなるべく均等に分割されるように"): the part before the
+// span gets its duration's share of them, within one. `m` segments precede the span
+// [fj, fk], so m − 1 in-betweens lie strictly before it.
+bool PlacementSolver::allocation_ok(int m, int fj, int fk) const {
+    if (rule_.allocation < 0) return true;
+    const int bounding = (fj > 0 ? 1 : 0) + (fk < N_ ? 1 : 0);
+    const int inner = rule_.allocation - bounding, before = m - 1;
+    if (inner < 0 || before > inner) return false;
+    const int outside = fj + (N_ - fk);
+    const double target = outside > 0 ? static_cast<double>(inner) * fj / outside : 0.0;
+    return std::abs(before - target) <= 1.0 + 1e-9;
+}
+
+bool PlacementSolver::placement(int n, Placement& out) const {
+    const int layer = n + 1;
+    if (layer < 1 || layer > layers_) return false;
+    const Terminal& t = terminal_[static_cast<std::size_t>(layer)];
+    if (!(t.value < kInf)) return false;
+    const std::size_t MB = static_cast<std::size_t>(M_) * B_;
+    out.frames.assign(static_cast<std::size_t>(layer) + 1, 0);
+    out.span = -1;
+    int k = M_ - 1, o = t.offset, phase = t.phase;
+    for (int m = layer; m >= 1; --m) {
+        out.frames[static_cast<std::size_t>(m)] = t_.frame[static_cast<std::size_t>(k)];
+        if (rule_.kind == SpacingRule::Kind::Fast && phase == kSpan) out.span = m - 1;
+        const int j = k - o - 1;
+        if (m > 1) {
+            const std::uint16_t b = back_[static_cast<std::size_t>(m)][static_cast<std::size_t>(phase) * MB +
+                                                                      static_cast<std::size_t>(j) * B_ + o];
+            phase = b >> 14;
+            o = b & kMaxBand;
+        }
+        k = j;
+    }
+    out.frames[0] = 0;
+    return true;
+}
+
+}  // namespace detail
+}  // namespace monaca
