@@ -3,7 +3,7 @@ quality measures of :mod:`monaca.quality`, per method, measured in one run.
 
     .venv/bin/python benchmarks/bench_methods.py [--quick] [--repeat N] [--hour-timeout S]
 
-Methods: ``monaca`` (Algorithm 2 + final pass, fast motion), ``ds`` (uniform downsampling),
+Methods: ``monaca`` (the in-between solver, fast motion), ``ds`` (uniform downsampling),
 ``morishima`` (Morishima et al. 2007, DP), ``roberts`` (Roberts et al. 2018, minimax DP, its
 error table from a Gram matrix: only the spans the programme can use, each distance in O(1)).
 On the paper's case also ``roberts, direct table``: the same selection with the table built
@@ -15,18 +15,20 @@ Every method gets MoNACA's key poses and in-between counts and the same koma tim
 Columns:
   extraction   (wall; CPU = this process's CPU time, which the machine's load does not
                inflate) in-between extraction alone, summed over the key intervals, with the counts
-               n the MoNACA conversion chose (the baselines' input): MoNACA = Algorithm 2 and
-               its final pass on the interval's 2D trajectories (monaca.partition.
+               n the MoNACA conversion chose (the baselines' input): MoNACA = the solver on
+               the interval's 2D trajectories (monaca.partition.
                partition_tsume, the pipeline's curve and joint weights); Morishima / Roberts
                = their DP on the world positions (monaca.baselines); DS = the even frames.
                Median of --repeat runs, one call per interval per run, inputs sliced before.
   auto n       MoNACA's extraction as the pipeline runs it, choosing n itself
-               (choose_inbetweens: n = 1, 2, ... until the DTW error is below the threshold).
+               (choose_inbetweens: the smallest n whose DTW error is below the threshold).
   x MoNACA     ratio to the MoNACA row of the same case, same run.
   convert      monaca.convert(method=...) end to end (analysis, cameras, in-betweens, timing,
                pose editing), median of runs. Baselines run MoNACA's automatic count first
                to get n, so their convert includes it.
   quality      drawings; DTW stepped / rebuilt (RMS, units of H); Roberts' chord error / H;
+               jumps = share of intervals (≥ 2 in-betweens) whose consecutive screen
+               displacements differ by more than 5× (monaca.quality, "Screen jumps");
                C1∧C2 = share of intervals with in-betweens meeting both spacing conditions on
                MoNACA's distance D, every method over the same intervals: those MoNACA did
                not make fast (their spacing slows into the omission by design); fast = share of drawings in fast spans (in brackets the
@@ -318,7 +320,7 @@ def render(rows: List[Row]) -> str:
         by_case.setdefault(r.case, {})[r.method] = r
     headers = ["case", "frames", "keys", "n", "method", "extraction", "CPU", "× MoNACA", "auto n",
                "convert", "× MoNACA", "drawings", "DTW step", "DTW curve", "Roberts err",
-               "C1∧C2", "fast [time]"]
+               "C1∧C2", "jumps", "fast [time]"]
     out = []
     for case, per in by_case.items():
         mon = per["monaca"]
@@ -334,9 +336,10 @@ def render(rows: List[Row]) -> str:
                 fmt_time(r.convert), f"{r.convert / mon.convert:.3g}" if mon.convert == mon.convert and r.convert == r.convert else "—",
                 q.drawings if q else "—", fmt_q(q.dtw_step) if q else "—", fmt_q(q.dtw_curve) if q else "—",
                 fmt_q(q.roberts_error) if q else "—", fmt_q(q.spacing_rate, 2) if q else "—",
+                fmt_q(q.jump_rate, 2) if q else "—",
                 f"{q.fast_share:.2f} [{q.fast_time_share:.2f}]" if q else "—",
             ])
-    return markdown_table(headers, out, align="lrrrl" + "r" * 12)
+    return markdown_table(headers, out, align="lrrrl" + "r" * 13)
 
 
 def main(argv=None) -> int:

@@ -5,11 +5,12 @@
   key poses = first, last and the 3 strongest automatic ones), and
 * the longest shared clip (cmu/iclone_cc/002_08.bvh, resampled to 120 fps, default keys),
 
-timing the C++ core against a pure-NumPy implementation of Algorithm 2 (below, the same
-readings of the paper, vectorized over joints; without the final pass, so it does less work
-than the core) and against the paper's 0.833 s (Python in Blender, Core i9-11900K, for its
-whole pose extraction on a 369-frame jump with 5 key poses). Ratios are printed, never
-asserted (STYLE.md habit 7).
+timing the C++ core's solver (partition.hpp: the exact programme over a surrogate of D,
+checked on the exact D) against a pure-NumPy implementation of the paper's greedy Algorithm 2
+(below, vectorized over joints, without any repair: the paper's own algorithm as a Python
+program would run it, the reference for "the paper's Python") and against the paper's 0.833 s
+(Python in Blender, Core i9-11900K, for its whole pose extraction on a 369-frame jump with 5
+key poses). Ratios are printed, never asserted (STYLE.md habit 7).
 
 Counts: per interval the automatic count (default DTW threshold) capped by the interval's
 slots at the default 3-koma timing, as the pipeline would; the NumPy reference runs the same
@@ -233,8 +234,8 @@ def run_case(name: str, X: np.ndarray, keys, first: int = 0):
     print(f"\n{name}: {frames} frames, {len(keys)} key poses, {X.shape[1]} joints, "
           f"in-betweens per interval {counts}")
     print(f"  {'implementation':<44} {'time':>10} {'vs paper':>10} {'vs NumPy':>10}")
-    rows = [("C++ core, automatic count (Alg. 2 + DTW)", t_auto),
-            ("C++ core, Algorithm 2 + final pass, same n", t_fixed),
+    rows = [("C++ core, automatic count (solver + DTW)", t_auto),
+            ("C++ core, the solver, same n", t_fixed),
             ("pure NumPy, Algorithm 2 greedy, same n", t_numpy),
             ("paper (Python in Blender, i9-11900K)", PAPER_SECONDS)]
     for label, t in rows:

@@ -64,6 +64,7 @@ if $py -c "import bpy" >/dev/null 2>&1; then
   section "Converting inside Blender (issue 8)" text $py benchmarks/bench_blender.py
 fi
 section "Methods compared (issue 7)" md $py benchmarks/bench_methods.py "${quick[@]}"
+section "In-between engine: worst cases, growth, spacing per method (issue 15)" md $py benchmarks/bench_inbetweens.py "${quick[@]}"
 
 echo "Load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)." >>"$tmp"
 mv "$tmp" "$out"

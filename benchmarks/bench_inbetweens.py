@@ -1,0 +1,204 @@
+"""The in-between engine (issue 15): its cost at the worst cases the issue names, its growth in
+the interval's length L and the count n, and what it draws against the baselines.
+
+    .venv/bin/python benchmarks/bench_inbetweens.py [--quick] [--repeat N]
+
+1. Whole commands (``monaca convert``, a process each, as a user runs it; median of
+   --repeat runs, interleaved so that the machine's load hits every method alike):
+   * cmu/cgspeed_mb/05_02.bvh ``--keyposes 1 --inbetweens 40``: MoNACA against
+     ``--method morishima`` with the same keys and counts (target: ratio ≤ 1);
+   * the same with the automatic count (``--keyposes 1``) against that Morishima run
+     (target ≤ 3);
+   * a 10,000-frame file of shared takes spliced end to end (05_02 and 05_13, one subject,
+     one hierarchy; their synthetic T-pose frames and the root's jump back at each seam
+     included): MoNACA, default settings (target < 10 s).
+2. Growth: ``partition_tsume`` on the longest interval of 05_02 (its 2D main joints,
+   Catmull-Rom) cut to L = 250 … 1000 frames with n = 10, and at L = 1000 with n = 5 … 40;
+   the exponent of time in L and in n between the ends, with the solver's resolution
+   (``grid`` > 1 where a pass would exceed its budget, partition.hpp).
+3. Spacing and fidelity per method over every shared clip (default settings; every method
+   on MoNACA's key poses and counts, rated on the intervals MoNACA did not make fast):
+   C1∧C2 and the not-extreme bound on MoNACA's D, the share of intervals with a screen jump
+   (monaca.quality, "Screen jumps": consecutive displacements of the main joints differ by
+   more than 5×; target: MoNACA's no more than DS's) and the stepped DTW error over those
+   intervals (target ≤ 1.1× DS's).
+
+Nothing is asserted here; tests/python/test_spacing_vs_ds.py asserts the targets of 3.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Dict, List, Sequence
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _timing import MOCAP, growth_exponent, load_note, markdown_table, measure, shared_clips, versions  # noqa: E402
+
+import monaca  # noqa: E402
+from monaca import partition as P  # noqa: E402
+from monaca.quality import quality, total_error  # noqa: E402
+
+CLIP = MOCAP / "cmu" / "cgspeed_mb" / "05_02.bvh"
+SPLICE = (MOCAP / "cmu" / "cgspeed_mb" / "05_02.bvh", MOCAP / "cmu" / "cgspeed_mb" / "05_13.bvh")
+
+
+def spliced_bvh(takes: Sequence[Path], frames: int, out: Path) -> int:
+    """Writes the takes' frames end to end (cycling through them) until at least `frames`, under
+    the first take's hierarchy (the takes must share it); returns the frame count."""
+    header, motion = None, []
+    texts = []
+    for t in takes:
+        lines = t.read_text().replace("\r\n", "\n").split("\n")
+        at = lines.index("MOTION")
+        if header is None:
+            header = lines[: at + 1]
+            frame_time = lines[at + 2]
+        elif lines[:at] != header[:-1]:
+            raise ValueError(f"{t}: another hierarchy than {takes[0]}")
+        texts.append([ln for ln in lines[at + 3 :] if ln.strip()])
+    k = 0
+    while len(motion) < frames:
+        motion.extend(texts[k % len(texts)])
+        k += 1
+    out.write_text("\n".join([*header, f"Frames: {len(motion)}", frame_time, *motion]) + "\n")
+    return len(motion)
+
+
+def command(args: Sequence[str]) -> float:
+    """Wall time of one ``monaca convert`` process."""
+    cmd = [sys.executable, "-c", "from monaca.cli import main; main()", "convert", *args, "-q"]
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    return time.perf_counter() - t0
+
+
+def commands(cases: Dict[str, List[str]], repeat: int) -> Dict[str, float]:
+    times: Dict[str, List[float]] = {name: [] for name in cases}
+    for _ in range(repeat):
+        for name, args in cases.items():
+            times[name].append(command(args))
+    return {name: statistics.median(t) for name, t in times.items()}
+
+
+def whole_commands(repeat: int, quick: bool) -> str:
+    tmp = Path(tempfile.mkdtemp(prefix="monaca-bench-"))
+    out = lambda name: ["-o", str(tmp / f"{name}.bvh"), "--schedule", str(tmp / f"{name}.json")]  # noqa: E731
+    cases = {
+        "monaca, keyposes 1, 40 in-betweens": [str(CLIP), "--keyposes", "1", "--inbetweens", "40", *out("a")],
+        "morishima, keyposes 1, 40 in-betweens": [str(CLIP), "--keyposes", "1", "--inbetweens", "40",
+                                                  "--method", "morishima", *out("b")],
+        "monaca, keyposes 1, automatic count": [str(CLIP), "--keyposes", "1", *out("c")],
+    }
+    spliced = tmp / "spliced.bvh"
+    n_spliced = spliced_bvh(SPLICE, 10_000, spliced)
+    if not quick:
+        cases[f"monaca, {n_spliced} frames of spliced takes"] = [str(spliced), *out("d")]
+    t = commands(cases, repeat)
+    names = list(cases)
+    rows = [
+        ["05_02 `--keyposes 1 --inbetweens 40`", f"{t[names[0]]:.2f} s", f"{t[names[1]]:.2f} s (Morishima)",
+         f"{t[names[0]] / t[names[1]]:.2f}", "≤ 1"],
+        ["05_02 `--keyposes 1`, automatic count", f"{t[names[2]]:.2f} s", f"{t[names[1]]:.2f} s (Morishima, 40)",
+         f"{t[names[2]] / t[names[1]]:.2f}", "≤ 3"],
+    ]
+    if not quick:
+        rows.append([f"{n_spliced} frames of 05_02 + 05_13 spliced", f"{t[names[3]]:.2f} s", "—", "—", "< 10 s"])
+    return ("### Whole commands (`monaca convert`, a process each)\n\n" + load_note() + "\n\n" +
+            markdown_table(["case", "MoNACA", "baseline, same run", "ratio", "target"], rows))
+
+
+def growth(repeat: int) -> str:
+    m = monaca.read_bvh(str(CLIP))
+    r = monaca.convert(m, keyposes=1, inbetweens=1, fast=False)
+    i = max(range(len(r.schedule.intervals)), key=lambda k: r.schedule.intervals[k].end - r.schedule.intervals[k].start)
+    iv = r.interval_projection(i)
+    roles = r.analysis["roles"].as_dict()
+    from monaca.plots import MAIN_ROLES
+
+    main = sorted({int(roles[n]) for n in MAIN_ROLES if n in roles})
+    X = np.ascontiguousarray(iv[:, main])
+    rows, pts_L, pts_n = [], [], []
+    for L, n in [(250, 10), (500, 10), (min(1000, len(X) - 1), 10), (min(1000, len(X) - 1), 5),
+                 (min(1000, len(X) - 1), 20), (min(1000, len(X) - 1), 40)]:
+        sub = X[: L + 1]
+        res = P.partition_tsume(sub, n)
+        t = measure(lambda: P.partition_tsume(sub, n), repeat=repeat)
+        rows.append([L, n, f"{t.median * 1e3:.1f} ms", f"{t.cpu * 1e3:.1f} ms", res.grid, res.band, res.passes,
+                     res.relaxation])
+        if n == 10:
+            pts_L.append((L, t.cpu))
+        if L == min(1000, len(X) - 1):
+            pts_n.append((n, t.cpu))
+    pts_n.sort()
+    eL = growth_exponent(pts_L[0][0], pts_L[0][1], pts_L[-1][0], pts_L[-1][1])
+    en = growth_exponent(pts_n[0][0], pts_n[0][1], pts_n[-1][0], pts_n[-1][1])
+    return ("### Growth in the interval's length L and the count n (`partition_tsume`, 05_02's longest "
+            "interval, 10 main joints)\n\n" + load_note() + "\n\n" +
+            markdown_table(["L", "n", "wall", "CPU", "grid", "band", "passes", "relaxation"], rows) +
+            f"\n\nExponent of CPU time in L ({pts_L[0][0]} → {pts_L[-1][0]}, n = 10): {eL:.2f}; "
+            f"in n ({pts_n[0][0]} → {pts_n[-1][0]}, L = {pts_n[0][0] and pts_L[-1][0]}): {en:.2f}. "
+            "The exact programme is O(n·L²); beyond its budget the grid grows with L, so the exponent "
+            "in L falls below 2.")
+
+
+def spacing_table() -> str:
+    methods = ("monaca", "ds", "morishima", "roberts")
+    acc = {m: {"c12": [], "ratio": [], "jump": [], "err": []} for m in methods}
+    lengths: List[int] = []
+    for clip in shared_clips():
+        motion = monaca.read_bvh(str(clip))
+        ref = monaca.convert(motion)
+        fast = [iv.fast for iv in ref.schedule.intervals]
+        rated = [i for i, iv in enumerate(ref.schedule.intervals) if not iv.fast and len(iv.inbetweens) >= 2]
+        for i in rated:
+            src = ref.interval_projection(i)
+            lengths.append(src.shape[0] * src.shape[1])
+        for m in methods:
+            r = ref if m == "monaca" else monaca.convert(motion, method=m)
+            q = quality(r, fast_intervals=fast)
+            W = r.analysis["weights"]
+            for i in rated:
+                iv = r.schedule.intervals[i]
+                acc[m]["c12"].append(bool(q.c1[i] and q.c2[i]))
+                frames = [0, *(f - iv.start for f in iv.inbetweens), iv.end - iv.start]
+                D = P.segment_distances(r.interval_projection(i), frames, iv.curve, np.asarray(W[i]))
+                acc[m]["ratio"].append(P.adjacent_ratio(D) <= 3.0 * (1 + 1e-9))
+                acc[m]["jump"].append(bool(q.jumps[i] is not None and q.jumps[i] > 5.0))
+                acc[m]["err"].append(q.dtw_step_per_interval[i])
+    ds_err = total_error(acc["ds"]["err"], lengths)
+    ds_jump = float(np.mean(acc["ds"]["jump"]))
+    rows = []
+    for m in methods:
+        e = total_error(acc[m]["err"], lengths)
+        rows.append([m, len(acc[m]["c12"]), f"{np.mean(acc[m]['c12']):.2f}", f"{np.mean(acc[m]['ratio']):.2f}",
+                     f"{np.mean(acc[m]['jump']):.3f} ({int(np.sum(acc[m]['jump']))})",
+                     f"{e:.4f}", f"{e / ds_err:.2f}"])
+    verdict = (f"MoNACA's jumps {np.mean(acc['monaca']['jump']):.3f} against DS's {ds_jump:.3f} (target: no more); "
+               f"stepped error {total_error(acc['monaca']['err'], lengths) / ds_err:.2f}× DS's (target ≤ 1.1).")
+    return ("### Spacing and fidelity per method (every shared clip, MoNACA's key poses and counts, the "
+            "intervals MoNACA did not make fast with ≥ 2 in-betweens)\n\n" +
+            markdown_table(["method", "intervals", "C1∧C2 (MoNACA's D)", "adjacent D ≤ 3×", "screen jumps > 5×",
+                            "stepped DTW (H)", "× DS"], rows) + "\n\n" + verdict)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true", help="skip the 10,000-frame splice")
+    ap.add_argument("--repeat", type=int, default=3)
+    args = ap.parse_args()
+    print(f"## In-between engine (issue 15)\n\n{versions()}\n")
+    print(whole_commands(args.repeat, args.quick) + "\n")
+    print(growth(args.repeat) + "\n")
+    print(spacing_table())
+
+
+if __name__ == "__main__":
+    main()
