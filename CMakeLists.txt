@@ -17,6 +17,8 @@ endif()
 
 find_package(glm CONFIG REQUIRED)
 find_package(Threads REQUIRED)  # convert() chooses in-betweens of key intervals in parallel
+# The glTF writer's JSON (cpp/src/gltf.cpp only; no public header names it).
+find_package(nlohmann_json 3 REQUIRED)
 
 if(MONACA_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -30,6 +32,7 @@ target_include_directories(monaca PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(monaca PUBLIC glm::glm Threads::Threads)
+target_link_libraries(monaca PRIVATE nlohmann_json::nlohmann_json)
 # GLM's experimental extensions (gtx) are used for quaternion helpers.
 target_compile_definitions(monaca PUBLIC GLM_ENABLE_EXPERIMENTAL GLM_FORCE_CTOR_INIT)
 target_compile_options(monaca PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic>)

@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 extras=""
 [ "${1:-}" = "--test" ] && extras="[test,blender]"
 
-apt_packages=(libglm-dev doctest-dev)
+apt_packages=(libglm-dev doctest-dev nlohmann-json3-dev)
 missing=()
 for p in "${apt_packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then

@@ -2,6 +2,7 @@
 
 #include "monaca/bvh.hpp"
 #include "monaca/error.hpp"
+#include "sha256.hpp"
 
 #include <cerrno>
 #include <cmath>
@@ -331,6 +332,8 @@ std::string format_schedule(const Schedule& schedule) { return schedule_to_json(
 Schedule parse_schedule(const std::string& text, const std::string& source_name) {
     return schedule_from_json(Json::parse(text, source_name), source_name);
 }
+
+std::string schedule_id(const Schedule& schedule) { return detail::sha256_hex(format_schedule(schedule)); }
 
 void write_schedule(const Schedule& schedule, const std::string& path) {
     write_file_atomic(path, format_schedule(schedule));

@@ -97,4 +97,9 @@ Schedule parse_schedule(const std::string& text, const std::string& source_name 
 void write_schedule(const Schedule& schedule, const std::string& path);  // atomic
 Schedule read_schedule(const std::string& path);
 
+/// The schedule's id: the SHA-256 (64 hex digits) of its file text, format_schedule — the
+/// bytes write_schedule writes, so `sha256sum walk_24.json` prints it. Interchange files
+/// (glTF extras, USD attributes) carry it to name the schedule they were made from.
+std::string schedule_id(const Schedule& schedule);
+
 }  // namespace monaca
