@@ -18,6 +18,7 @@ void bind_schedule(py::module_& m);
 void bind_pipeline(py::module_& m);
 void bind_pose_edit(py::module_& m);
 void bind_baselines(py::module_& m);
+void bind_gltf(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
     m.doc() = "MoNACA C++ core (private; use the monaca package)";
@@ -34,4 +35,5 @@ PYBIND11_MODULE(_core, m) {
     bind_pipeline(m);
     bind_pose_edit(m);
     bind_baselines(m);
+    bind_gltf(m);
 }

@@ -2,12 +2,13 @@
 # Sets up a fresh machine for MoNACA: Debian packages the C++ core needs, a virtual
 # environment in .venv, and the package built from this checkout.
 #   scripts/setup.sh          the package and its runtime dependencies
-#   scripts/setup.sh --test   also the test oracles (scipy, splines, dtaidistance, bvhio, bpy)
+#   scripts/setup.sh --test   also the test oracles (scipy, splines, dtaidistance, bvhio, pygltflib,
+#                             bpy) and the OpenUSD writer's usd-core
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 extras=""
-[ "${1:-}" = "--test" ] && extras="[test,blender]"
+[ "${1:-}" = "--test" ] && extras="[test,blender,usd]"
 
 apt_packages=(libglm-dev doctest-dev nlohmann-json3-dev)
 missing=()

@@ -16,6 +16,7 @@ from typing import Mapping, Optional, Union
 
 from .errors import (
     InputError,
+    MissingPackageError,
     MonacaError,
     MonacaIOError,
     ParseError,
@@ -27,7 +28,10 @@ from ._core import Motion, RoleMap, Skeleton
 from .curves import Curve, dtw_distance
 from . import analysis
 from .pipeline import ConversionResult, Settings, convert, setting_infos
-from .schedule import Schedule, read_schedule, write_schedule
+from .schedule import Schedule, read_schedule, schedule_id, write_schedule
+from .gltf import write_gltf
+from .usd import write_usd
+from .writers import write_result
 
 __version__ = "0.1.0"
 
@@ -112,6 +116,10 @@ __all__ = [
     "Schedule",
     "read_schedule",
     "write_schedule",
+    "schedule_id",
+    "write_gltf",
+    "write_usd",
+    "write_result",
     "Curve",
     "dtw_distance",
     "MonacaError",
@@ -120,4 +128,5 @@ __all__ = [
     "RoleError",
     "InputError",
     "MonacaIOError",
+    "MissingPackageError",
 ]

@@ -4,7 +4,8 @@
 under ``out_dir`` are left out when it lies inside ``in_dir``), converts each one in a
 worker process (:class:`concurrent.futures.ProcessPoolExecutor`, ``spawn`` start method, so
 it behaves the same on every platform and never forks a process holding threads) and
-writes, mirroring the input tree, ``OUT_DIR/<rel>.bvh`` (the 24 fps stepped motion) and
+writes, mirroring the input tree, ``OUT_DIR/<rel>.bvh`` (the 24 fps stepped motion; or
+``.glb``, ``.gltf``, ``.usda``, ``.usdc`` as ``format`` says, :mod:`monaca.writers`) and
 ``OUT_DIR/<rel>.json`` (the schedule), both or neither, as ``monaca convert`` does.
 
 * **Up to date.** A clip is skipped when both outputs exist, both are at least as new as
@@ -36,6 +37,7 @@ from pathlib import Path
 from typing import Any, Dict, List, Optional, Tuple, Union
 
 from .errors import MonacaError, SettingsError
+from .writers import FORMATS, check_format, require, write_result
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -50,7 +52,7 @@ class ClipReport:
     Attributes:
         path: the input, relative to the input folder (POSIX separators).
         status: ``"converted"``, ``"skipped"`` (outputs up to date) or ``"failed"``.
-        outputs: the BVH and schedule written (or found up to date).
+        outputs: the converted motion and the schedule written (or found up to date).
         frames, fps: the input's frames and rate (None when it could not be read).
         drawings, keyposes, out_frames, cuts: the conversion's counts (None unless converted).
         seconds: time spent on the clip in its worker (reading, converting, writing).
@@ -169,18 +171,19 @@ def find_clips(in_dir: PathLike, out_dir: Optional[PathLike] = None) -> List[Pat
     return sorted(clips, key=lambda p: p.relative_to(root).as_posix())
 
 
-def outputs_for(rel: Path, out_dir: PathLike) -> Tuple[Path, Path]:
-    """The BVH and schedule written for the input ``rel`` (relative to the input folder)."""
+def outputs_for(rel: Path, out_dir: PathLike, format: str = "bvh") -> Tuple[Path, Path]:
+    """The converted motion (in ``format``, see :data:`monaca.writers.FORMATS`) and the
+    schedule written for the input ``rel`` (relative to the input folder)."""
     base = Path(out_dir) / rel
-    return base.with_suffix(".bvh"), base.with_suffix(".json")
+    return base.with_suffix(FORMATS[check_format(format)]), base.with_suffix(".json")
 
 
-def up_to_date(src: Path, bvh: Path, schedule: Path, settings: Dict[str, Any]) -> bool:
+def up_to_date(src: Path, output: Path, schedule: Path, settings: Dict[str, Any]) -> bool:
     """Both outputs exist, are not older than ``src``, and the schedule was made with
     ``settings``."""
     try:
         t_src = src.stat().st_mtime_ns
-        if min(bvh.stat().st_mtime_ns, schedule.stat().st_mtime_ns) < t_src:
+        if min(output.stat().st_mtime_ns, schedule.stat().st_mtime_ns) < t_src:
             return False
         with open(schedule, encoding="utf-8") as f:
             recorded = json.load(f).get("settings")
@@ -192,9 +195,10 @@ def up_to_date(src: Path, bvh: Path, schedule: Path, settings: Dict[str, Any]) -
 # --- the worker ---------------------------------------------------------------------------
 
 
-def convert_clip(src: str, bvh: str, schedule: str, settings_json: str, rel: str) -> Dict[str, Any]:
-    """Converts one clip and writes its outputs; never raises (a failure is reported in the
-    returned dict, a :class:`ClipReport` as a dict). Runs in a worker process."""
+def convert_clip(src: str, output: str, schedule: str, settings_json: str, rel: str) -> Dict[str, Any]:
+    """Converts one clip and writes its outputs, ``output`` in the format of its extension;
+    never raises (a failure is reported in the returned dict, a :class:`ClipReport` as a
+    dict). Runs in a worker process."""
     start = time.perf_counter()
     report: Dict[str, Any] = {"path": rel, "status": "failed", "outputs": []}
     try:
@@ -205,15 +209,15 @@ def convert_clip(src: str, bvh: str, schedule: str, settings_json: str, rel: str
         report["frames"], report["fps"] = int(motion.num_frames), float(motion.fps)
         # One thread per worker: the batch runs its files in parallel processes already.
         result = monaca.convert(motion, settings, source_path=src, threads=1)
-        os.makedirs(os.path.dirname(bvh) or ".", exist_ok=True)
+        os.makedirs(os.path.dirname(output) or ".", exist_ok=True)
         monaca.write_schedule(result.schedule, schedule)
         try:
-            monaca.write_bvh(result.motion, bvh)
+            write_result(result, output)
         except BaseException:
             Path(schedule).unlink(missing_ok=True)
             raise
         s = result.schedule
-        report.update(status="converted", outputs=[bvh, schedule], drawings=len(s.drawings),
+        report.update(status="converted", outputs=[output, schedule], drawings=len(s.drawings),
                       keyposes=len(s.keyposes), out_frames=int(s.num_out_frames), cuts=len(s.cuts))
     except MonacaError as exc:
         report["error"] = str(exc)
@@ -254,7 +258,8 @@ def default_workers() -> int:
 
 def convert_tree(in_dir: PathLike, out_dir: PathLike, *, workers: Optional[int] = None, settings=None,
                  force: bool = False, progress: Optional[bool] = None,
-                 summary_path: Optional[PathLike] = None, _worker=None, **overrides) -> BatchSummary:
+                 summary_path: Optional[PathLike] = None, format: str = "bvh", _worker=None,
+                 **overrides) -> BatchSummary:
     """Converts every BVH below ``in_dir`` into ``out_dir`` (see the module docstring).
 
     Args:
@@ -264,11 +269,13 @@ def convert_tree(in_dir: PathLike, out_dir: PathLike, *, workers: Optional[int] 
         force: convert clips whose outputs are up to date too.
         progress: a progress bar on stderr; None: when stderr is a terminal.
         summary_path: the summary JSON (default ``out_dir/batch_summary.json``).
+        format: the output format, one of :data:`monaca.writers.FORMATS` (default ``"bvh"``).
         _worker: tests only: a stand-in for :func:`convert_clip` (same arguments and result).
 
     Raises:
-        SettingsError: ``in_dir`` is not a folder, equals ``out_dir``, a bad setting or
-            worker count. Nothing a single clip does raises.
+        SettingsError: ``in_dir`` is not a folder, equals ``out_dir``, a bad setting,
+            worker count or format. Nothing a single clip does raises.
+        MissingPackageError: an OpenUSD format without usd-core (``pip install 'monaca[usd]'``).
     """
     import monaca
     from tqdm import tqdm
@@ -282,6 +289,8 @@ def convert_tree(in_dir: PathLike, out_dir: PathLike, *, workers: Optional[int] 
     if root.is_dir() and out.exists() and root.resolve() == out.resolve():
         raise SettingsError("output: must differ from the input folder (the outputs would replace the inputs)",
                             "output")
+    fmt = check_format(format)
+    require(fmt)
     s = (settings or monaca.Settings()).copy(**overrides)
     settings_dict = s.to_dict()
     settings_json = s.to_json()
@@ -292,12 +301,12 @@ def convert_tree(in_dir: PathLike, out_dir: PathLike, *, workers: Optional[int] 
     jobs = []
     for src in clips:
         rel = src.relative_to(root)
-        bvh, sched = outputs_for(rel, out)
+        output, sched = outputs_for(rel, out, fmt)
         key = rel.as_posix()
-        if not force and up_to_date(src, bvh, sched, settings_dict):
-            reports[key] = ClipReport(path=key, status="skipped", outputs=[str(bvh), str(sched)])
+        if not force and up_to_date(src, output, sched, settings_dict):
+            reports[key] = ClipReport(path=key, status="skipped", outputs=[str(output), str(sched)])
             continue
-        jobs.append((str(src), str(bvh), str(sched), settings_json, key))
+        jobs.append((str(src), str(output), str(sched), settings_json, key))
     # largest first: better balance between the workers
     jobs.sort(key=lambda j: -os.path.getsize(j[0]))
 

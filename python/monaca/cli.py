@@ -176,8 +176,10 @@ def _frames(text: Optional[str], name: str) -> list:
 
 @main.command()
 @click.argument("file", required=False, type=click.Path(dir_okay=False))
-@click.option("-o", "--output", type=click.Path(dir_okay=False), help="Converted BVH at the output rate [default: out/<name>_monaca.bvh].")
-@click.option("--schedule", "schedule_path", type=click.Path(dir_okay=False), help="Schedule JSON [default: beside the BVH, .json].")
+@click.option("-o", "--output", type=click.Path(dir_okay=False),
+              help="The converted motion at the output rate; its extension picks the format: .bvh, .glb, .gltf, "
+                   ".usda, .usdc [default: out/<name>_monaca.bvh].")
+@click.option("--schedule", "schedule_path", type=click.Path(dir_okay=False), help="Schedule JSON [default: beside the output, .json].")
 @click.option("--convention", type=click.Choice(["auto", "replace", "add"]), default="auto", show_default=True,
               help="How BVH position channels combine with OFFSET.")
 @click.option("--fixed-keyposes", help="Key poses to keep, comma-separated working-rate (120 fps) frames.")
@@ -192,13 +194,17 @@ def convert(file, output, schedule_path, convention, fixed_keyposes, keypose_fra
             **opts):
     """Convert a BVH file (or the built-in synthetic clip) into limited animation.
 
-    Writes the stepped BVH at the output rate (every output frame shows its drawing's
-    pose, so any BVH player shows the koma-uchi) and the schedule JSON of spec §6. Frame
-    numbers in options and in the schedule count at the working rate (120 fps by default).
+    Writes the converted motion in the format of the output's extension and the schedule
+    JSON of spec §6: .bvh, the stepped BVH (every output frame shows its drawing's pose, so any
+    BVH player shows the koma-uchi); .glb/.gltf, glTF 2.0 (STEP keys, one per drawing, a camera
+    keyed per cut); .usda/.usdc, OpenUSD (UsdSkel, held samples; needs pip install
+    'monaca[usd]'). Frame numbers in options and in the schedule count at the working rate
+    (120 fps by default).
     """
     import time
 
     import monaca
+    from . import writers
 
     settings = monaca.Settings(json.loads(Path(settings_file).read_text()) if settings_file else None)
     for key, value in opts.items():
@@ -213,15 +219,16 @@ def convert(file, output, schedule_path, convention, fixed_keyposes, keypose_fra
     stem = "synthetic" if file is None else Path(file).stem
     out = Path(output) if output else Path("out") / f"{stem}_monaca.bvh"
     sched = Path(schedule_path) if schedule_path else out.with_suffix(".json")
+    writers.require(writers.format_of(out))  # before converting: a bad extension or a missing package
     start = time.perf_counter()
     result = monaca.convert(motion, settings, source_path=name, threads=threads)
     elapsed = time.perf_counter() - start
     out.parent.mkdir(parents=True, exist_ok=True)
     sched.parent.mkdir(parents=True, exist_ok=True)
-    # Both files or neither: the schedule is written first; if the BVH then fails, it goes.
+    # Both files or neither: the schedule is written first; if the output then fails, it goes.
     monaca.write_schedule(result.schedule, sched)
     try:
-        monaca.write_bvh(result.motion, out)
+        writers.write_result(result, out)
     except BaseException:
         sched.unlink(missing_ok=True)
         raise
@@ -397,7 +404,9 @@ def plot(file, kind, interval, output, size_text, convention, settings_file, qui
 @main.command()
 @click.argument("in_dir", type=click.Path(file_okay=False))
 @click.option("-o", "--output", "out_dir", required=True, type=click.Path(file_okay=False),
-              help="Output folder: <clip>.bvh and <clip>.json per input, mirroring the input tree.")
+              help="Output folder: <clip>.<format> and <clip>.json per input, mirroring the input tree.")
+@click.option("--format", "out_format", type=click.Choice(["bvh", "glb", "gltf", "usda", "usdc"]), default="bvh",
+              show_default=True, help="The output format (usda/usdc need pip install 'monaca[usd]').")
 @click.option("--workers", type=click.IntRange(1, 256), default=None,
               help="Worker processes [default: the CPUs available].")
 @click.option("--force", is_flag=True, help="Convert every clip, also those whose outputs are up to date.")
@@ -407,10 +416,10 @@ def plot(file, kind, interval, output, size_text, convention, settings_file, qui
               help="A JSON file of settings (as in a schedule's \"settings\"); options override it.")
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors (the failures).")
 @_setting_options
-def batch(in_dir, out_dir, workers, force, summary_path, settings_file, quiet, **opts):
+def batch(in_dir, out_dir, out_format, workers, force, summary_path, settings_file, quiet, **opts):
     """Convert every BVH below IN_DIR in parallel processes.
 
-    Writes the stepped BVH and the schedule per clip, mirroring the input tree, skips clips
+    Writes the converted motion (in --format) and the schedule per clip, mirroring the input tree, skips clips
     whose outputs are newer than their input (and made with the same settings), never stops
     for a bad file, and ends with a table and a summary JSON (clips, drawings, time,
     failures with their error). Exits 1 when a clip failed.
@@ -419,7 +428,7 @@ def batch(in_dir, out_dir, workers, force, summary_path, settings_file, quiet, *
 
     settings = _settings_from(opts, settings_file)
     summary = batch_mod.convert_tree(in_dir, out_dir, workers=workers, settings=settings, force=force,
-                                     progress=_progress(), summary_path=summary_path)
+                                     progress=_progress(), summary_path=summary_path, format=out_format)
     if not quiet:
         click.echo(summary.table())
         click.echo(f"wrote {summary.summary_path}")

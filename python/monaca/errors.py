@@ -50,4 +50,10 @@ class MonacaIOError(MonacaError, OSError):
     """A file could not be opened, read or written."""
 
 
-__all__ = ["MonacaError", "ParseError", "SettingsError", "RoleError", "InputError", "MonacaIOError"]
+class MissingPackageError(MonacaError, ImportError):
+    """An optional package that a requested feature needs is not installed; the message names
+    the package and the command that installs it (e.g. ``pip install 'monaca[usd]'``)."""
+
+
+__all__ = ["MonacaError", "ParseError", "SettingsError", "RoleError", "InputError", "MonacaIOError",
+           "MissingPackageError"]

@@ -196,4 +196,12 @@ def write_schedule(schedule: Schedule, path: "os.PathLike[str] | str") -> None:
     _core.write_file_text_atomic(os.fspath(path), schedule.to_json())
 
 
-__all__ = ["Schedule", "Drawing", "Interval", "Cut", "CutCamera", "Source", "read_schedule", "write_schedule"]
+def schedule_id(schedule: Schedule) -> str:
+    """The schedule's id: the SHA-256 (64 hex digits) of its file text, the bytes
+    :func:`write_schedule` writes (``sha256sum walk.json`` prints it). glTF extras and USD
+    attributes carry it to name the schedule they were made from."""
+    return _core.schedule_id(schedule.to_json())
+
+
+__all__ = ["Schedule", "Drawing", "Interval", "Cut", "CutCamera", "Source", "read_schedule", "write_schedule",
+           "schedule_id"]
