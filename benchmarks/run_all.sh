@@ -5,6 +5,8 @@
 #     bash benchmarks/run_all.sh            # everything (about a minute on 2 cores:
 #                                           # the 100k-frame and 1-hour cases dominate)
 #     bash benchmarks/run_all.sh --quick    # without the 100k/400k-frame and 1-hour cases
+#                                           # (bench_formats.py, about a minute with the hour,
+#                                           # then writes the longest clip instead)
 #
 # Progress goes to stderr; RESULTS.md is replaced only when every benchmark has run (it is
 # written to a temporary file first). Nothing here asserts a time: the targets are printed
@@ -60,6 +62,7 @@ section "Reading and forward kinematics (issue 2)" text $py benchmarks/bench_rea
 section "Motion analysis (issue 3)" md $py benchmarks/bench_analysis.py "${quick[@]}"
 section "In-between selection: C++ core vs pure NumPy (issue 4)" text $py benchmarks/bench_partition.py
 section "monaca convert end to end (issue 5)" md $py benchmarks/bench_convert.py --costliest
+section "Output formats against BVH (issue 18)" md $py benchmarks/bench_formats.py "${quick[@]}"
 if $py -c "import bpy" >/dev/null 2>&1; then
   section "Converting inside Blender (issue 8)" text $py benchmarks/bench_blender.py
 fi

@@ -159,22 +159,25 @@ def build_stage(result: Any, *, scale: float = 1.0):
     anim.CreateScalesAttr(Vt.Vec3hArray([Gf.Vec3h(1.0, 1.0, 1.0)] * J))
     t_attr, r_attr = anim.CreateTranslationsAttr(), anim.CreateRotationsAttr()
     prim = anim.GetPrim()
-    role = prim.CreateAttribute("monaca:role", Sdf.ValueTypeNames.Token)
-    ints = {k: prim.CreateAttribute(f"monaca:{k}", Sdf.ValueTypeNames.Int)
-            for k in ("sourceFrame", "hold", "interval", "cut")}
+    role = prim.CreateAttribute("monaca:role", Sdf.ValueTypeNames.Token).GetPath()
+    fields = [(prim.CreateAttribute(f"monaca:{name}", Sdf.ValueTypeNames.Int).GetPath(), field)
+              for name, field in (("sourceFrame", "source_frame"), ("hold", "hold"), ("interval", "interval"),
+                                  ("cut", "cut"))]
     prim.CreateAttribute("monaca:scheduleId", Sdf.ValueTypeNames.String).Set(sid)
     prim.CreateAttribute("monaca:fpsOut", Sdf.ValueTypeNames.Double).Set(fps)
     prim.CreateAttribute("monaca:sourceFps", Sdf.ValueTypeNames.Double).Set(float(schedule.source.fps))
+    # Straight into the layer (Sdf), values typed as the attributes are: a quarter of the
+    # time of UsdAttribute.Set per sample, which is most of an hour's write (21,916 drawings
+    # × 7 attributes).
+    t_path, r_path = t_attr.GetPath(), r_attr.GetPath()
     with Sdf.ChangeBlock():
         for i, d in enumerate(schedule.drawings):
-            t = Usd.TimeCode(d.out_frame)
-            t_attr.Set(Vt.Vec3fArray.FromNumpy(translations[i]), t)
-            r_attr.Set(Vt.QuatfArray.FromNumpy(rotations[i]), t)
-            role.Set(d.role, t)
-            ints["sourceFrame"].Set(d.source_frame, t)
-            ints["hold"].Set(d.hold, t)
-            ints["interval"].Set(d.interval, t)
-            ints["cut"].Set(d.cut, t)
+            t = float(d.out_frame)
+            layer.SetTimeSample(t_path, t, Vt.Vec3fArray.FromNumpy(translations[i]))
+            layer.SetTimeSample(r_path, t, Vt.QuatfArray.FromNumpy(rotations[i]))
+            layer.SetTimeSample(role, t, Vt.Token(d.role))
+            for path, field in fields:
+                layer.SetTimeSample(path, t, Vt.Int(getattr(d, field)))
 
     # One camera per cut, visible only over the cut (visibility is a token: always held).
     height = float(schedule.source.height)
