@@ -190,3 +190,29 @@ def test_the_structural_check_finds_broken_assets(tmp_path: Path) -> None:
     for code, change in faults.items():
         found = broken(change)
         assert any(f.startswith(code) for f in found), (code, found)
+
+
+def test_orthographic_cameras_and_scale(tmp_path: Path) -> None:
+    """view.orthographic: the glTF camera is orthographic, its magnifications half the cut's
+    ortho_scale (the shorter side the core frames); scale=0.01 scales every length once."""
+    result = monaca.convert(monaca.synthetic_clip(), view__orthographic=True)
+    cut = result.schedule.cuts[0].camera
+    assert cut.orthographic
+    out = tmp_path / "o.gltf"
+    monaca.write_gltf(result, out)
+    g = pygltflib.GLTF2().load(str(out))
+    cam = g.cameras[0]
+    assert cam.type == "orthographic" and cam.perspective is None
+    assert cam.orthographic.ymag == pytest.approx(cut.ortho_scale / 2) == cam.orthographic.xmag
+    assert cam.orthographic.zfar > cam.orthographic.znear > 0
+    assert gltf_structure.check(out) == []
+    small = tmp_path / "small.glb"
+    monaca.write_gltf(result, small, scale=0.01)
+    h = pygltflib.GLTF2().load(str(small))
+    assert h.cameras[0].orthographic.ymag == pytest.approx(cut.ortho_scale / 200)
+    for a, b in zip(g.nodes, h.nodes):
+        if a.translation:
+            np.testing.assert_allclose(np.multiply(a.translation, 0.01), b.translation, rtol=1e-12)
+    assert gltf_structure.check(small) == []
+    with pytest.raises(monaca.SettingsError, match="gltf.scale"):
+        monaca.write_gltf(result, tmp_path / "bad.glb", scale=-1)

@@ -181,3 +181,17 @@ def test_a_missing_usd_core_names_the_fix(tmp_path: Path, monkeypatch) -> None:
     with pytest.raises(monaca.MissingPackageError, match=r"pip install 'monaca\[usd\]'"):
         monaca.write_usd(result, tmp_path / "x.usda")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_orthographic_cameras(tmp_path: Path) -> None:
+    """view.orthographic: each cut camera is orthographic, its shorter (vertical) aperture
+    the cut's ortho_scale (apertures of orthographic USD cameras are tenths of a unit)."""
+    result = monaca.convert(monaca.synthetic_clip(), view__orthographic=True)
+    out = tmp_path / "o.usda"
+    monaca.write_usd(result, out)
+    stage = Usd.Stage.Open(str(out))
+    for k, cut in enumerate(result.schedule.cuts):
+        g = UsdGeom.Camera(stage.GetPrimAtPath(f"/MoNACA/Cameras/cut_{k:03d}")).GetCamera(Usd.TimeCode(cut.out_start))
+        assert g.projection == Gf.Camera.Orthographic
+        assert g.verticalAperture / 10 == pytest.approx(cut.camera.ortho_scale)
+        assert g.horizontalAperture > g.verticalAperture
