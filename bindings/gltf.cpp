@@ -1,4 +1,4 @@
-// The glTF writer. The schedule crosses as its JSON text, as everywhere (bindings/schedule.cpp):
+// The glTF writer and reader. The schedule crosses as its JSON text, as everywhere (bindings/schedule.cpp):
 // the core parses and validates it once.
 #include "bindings.hpp"
 
@@ -34,6 +34,14 @@ void bind_gltf(py::module_& m) {
         py::gil_scoped_release release;
         write_gltf(parse_schedule(schedule_text, "<schedule>"), drawings, path, options_from(true, mesh, scale));
     }, py::arg("drawings"), py::arg("schedule_text"), py::arg("path"), py::arg("mesh") = true, py::arg("scale") = 1.0);
+    m.def("read_gltf", [](const std::string& path, double fps, int skin, int animation) {
+        GltfReadOptions o;
+        o.fps = fps;
+        o.skin = skin;
+        o.animation = animation;
+        py::gil_scoped_release release;
+        return read_gltf(path, o);
+    }, py::arg("path"), py::arg("fps") = 0.0, py::arg("skin") = 0, py::arg("animation") = 0);
     m.def("schedule_id", [](const std::string& schedule_text) {
         return schedule_id(parse_schedule(schedule_text, "<schedule>"));
     }, py::arg("schedule_text"));

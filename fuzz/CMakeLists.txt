@@ -10,7 +10,7 @@ endif()
 set(MONACA_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
 target_compile_options(monaca PRIVATE ${MONACA_FUZZ_FLAGS} -fsanitize=fuzzer-no-link)
 
-foreach(name fuzz_bvh fuzz_schedule)
+foreach(name fuzz_bvh fuzz_schedule fuzz_gltf)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE monaca)
   target_compile_options(${name} PRIVATE ${MONACA_FUZZ_FLAGS} -fsanitize=fuzzer)

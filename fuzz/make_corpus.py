@@ -7,6 +7,8 @@ OUT_DIR/bvh/       synthetic_clip() written by monaca.write_bvh at a few frame c
                    accepts (one-line braces, CRLF, several roots, fixed joints, '+' signs…).
 OUT_DIR/schedule/  schedule files written by monaca.convert(...).schedule.to_json() for the
                    synthetic clip under a few settings, plus a minimal hand-written one.
+OUT_DIR/gltf/      glTF assets of a short synthetic conversion from the glTF writer (.glb,
+                   .gltf, and a .glb without the mesh), for the glTF reader (issue 18).
 
 Seeds are kept small (tens of kB at most) so the fuzzers stay fast; libFuzzer grows the
 corpus from them. The same arguments always give the same files.
@@ -76,8 +78,10 @@ def write(path: str, text: str) -> None:
 def main(out: str) -> int:
     bvh_dir = os.path.join(out, "bvh")
     sched_dir = os.path.join(out, "schedule")
+    gltf_dir = os.path.join(out, "gltf")
     os.makedirs(bvh_dir, exist_ok=True)
     os.makedirs(sched_dir, exist_ok=True)
+    os.makedirs(gltf_dir, exist_ok=True)
 
     clip = monaca.synthetic_clip()
     # A few frame counts of the project's own clip (frames spread over the whole script).
@@ -106,7 +110,15 @@ def main(out: str) -> int:
     monaca.Schedule.from_json(MINIMAL_SCHEDULE)
     write(os.path.join(sched_dir, "hand_minimal.json"), MINIMAL_SCHEDULE)
 
-    for d in (bvh_dir, sched_dir):
+    # glTF assets written by the glTF writer: binary and JSON, with and without the mesh.
+    from monaca.gltf import format_gltf
+
+    small = monaca.convert(monaca.synthetic_clip(seconds=1.5, seed=5))
+    for name, kw in (("small.glb", {}), ("small.gltf", {"binary": False}), ("bare.glb", {"mesh": False})):
+        with open(os.path.join(gltf_dir, name), "wb") as f:
+            f.write(format_gltf(small, **kw))
+
+    for d in (bvh_dir, sched_dir, gltf_dir):
         files = sorted(os.listdir(d))
         size = sum(os.path.getsize(os.path.join(d, f)) for f in files)
         print(f"make_corpus: {len(files)} seeds, {size} bytes in {d}")

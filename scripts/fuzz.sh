@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fuzzes the BVH reader and the schedule reader with libFuzzer (issue 10): builds the targets
+# Fuzzes the BVH, schedule and glTF readers with libFuzzer (issues 10, 18): builds the targets
 # with clang into build/fuzz (ASan + UBSan + coverage), writes the seed corpora with the
 # project's own code (fuzz/make_corpus.py), runs each target for SECONDS (default 60) and
 # prints how many inputs it executed. Exits non-zero when a target crashes, leaks, times out
@@ -32,9 +32,9 @@ command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
 CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" "${generator[@]}" \
   -DMONACA_BUILD_FUZZERS=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DMONACA_BUILD_TESTS=OFF -DMONACA_BUILD_EXAMPLES=OFF -DMONACA_BUILD_PYTHON=OFF >/dev/null
-echo "fuzz: building fuzz_bvh and fuzz_schedule with clang-14"
+echo "fuzz: building fuzz_bvh, fuzz_schedule and fuzz_gltf with clang-14"
 mkdir -p "$build"
-cmake --build "$build" --target fuzz_bvh fuzz_schedule -j"${MONACA_JOBS:-2}" >"$build/build.log" 2>&1 || {
+cmake --build "$build" --target fuzz_bvh fuzz_schedule fuzz_gltf -j"${MONACA_JOBS:-2}" >"$build/build.log" 2>&1 || {
   tail -50 "$build/build.log"; echo "fuzz: the build failed (log: $build/build.log)"; exit 1; }
 
 seeds="$build/corpus/seeds"
@@ -57,7 +57,7 @@ run() {  # target, seed subdirectory, dictionary
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
   rss=$(sed -n 's/^stat::peak_rss_mb: *//p' "$log" | tail -1)
   if [ "$rc" -ne 0 ]; then
-    grep -E -A 30 "ERROR: |runtime error:|fuzz_(bvh|schedule): " "$log" | head -60 || tail -40 "$log"
+    grep -E -A 30 "ERROR: |runtime error:|fuzz_(bvh|schedule|gltf): " "$log" | head -60 || tail -40 "$log"
     echo "fuzz: $target FAILED (exit $rc) after ${execs:-?} executions; log: $log; input: $(ls -t "$build"/artifacts/"$target"-* 2>/dev/null | head -1)"
     status=1
   else
@@ -66,4 +66,5 @@ run() {  # target, seed subdirectory, dictionary
 }
 run fuzz_bvh bvh fuzz/bvh.dict
 run fuzz_schedule schedule fuzz/schedule.dict
+run fuzz_gltf gltf fuzz/gltf.dict
 exit "$status"

@@ -29,7 +29,7 @@ from .curves import Curve, dtw_distance
 from . import analysis
 from .pipeline import ConversionResult, Settings, convert, setting_infos
 from .schedule import Schedule, read_schedule, schedule_id, write_schedule
-from .gltf import write_gltf
+from .gltf import read_gltf, write_gltf
 from .usd import write_usd
 from .writers import write_result
 
@@ -118,6 +118,7 @@ __all__ = [
     "write_schedule",
     "schedule_id",
     "write_gltf",
+    "read_gltf",
     "write_usd",
     "write_result",
     "Curve",

@@ -17,11 +17,14 @@ from . import errors
 
 
 def _load(path: Optional[str], convention: str = "auto"):
-    """The motion of ``path``, or the built-in synthetic clip when no path is given."""
+    """The motion of ``path`` (BVH, or a skinned glTF animation by its .glb/.gltf extension),
+    or the built-in synthetic clip when no path is given."""
     import monaca
 
     if path is None:
         return monaca.synthetic_clip(), "<synthetic>"
+    if Path(path).suffix.lower() in (".glb", ".gltf"):
+        return monaca.read_gltf(path), path
     return monaca.read_bvh(path, convention=convention), path
 
 
@@ -192,7 +195,9 @@ def _frames(text: Optional[str], name: str) -> list:
 @_setting_options
 def convert(file, output, schedule_path, convention, fixed_keyposes, keypose_frames, settings_file, quiet, threads,
             **opts):
-    """Convert a BVH file (or the built-in synthetic clip) into limited animation.
+    """Convert a BVH file or a skinned glTF animation (.glb, .gltf) into limited animation.
+
+    Without FILE, the built-in synthetic clip is converted.
 
     Writes the converted motion in the format of the output's extension and the schedule
     JSON of spec §6: .bvh, the stepped BVH (every output frame shows its drawing's pose, so any

@@ -45,4 +45,23 @@ def write_gltf(result: Any, path: PathLike, *, mesh: bool = True, scale: float =
     _core.write_gltf(result.drawings, result.schedule.to_json(), os.fspath(path), bool(mesh), float(scale))
 
 
-__all__ = ["format_gltf", "write_gltf"]
+def read_gltf(path: PathLike, *, fps: float = 0.0, skin: int = 0, animation: int = 0):
+    """Reads a skinned animation from a .glb or .gltf file into a :class:`monaca.Motion`
+    (any of the outputs then: ``monaca convert clip.glb -o clip.usdc``).
+
+    The skin's joints are the skeleton (named after their nodes), the animation is sampled at
+    ``fps`` (0: the file's own — MoNACA's fps_out, else the densest key spacing) from its
+    first key to its last, LINEAR, STEP and CUBICSPLINE as glTF defines them. Rest
+    orientations are folded into the rotations (the core's rest pose is BVH-like: OFFSETs,
+    identity rotations); the file's axes (Y up) and units are kept.
+
+    Raises:
+        ParseError: not a glTF 2.0 file, or a reference out of range (the message names it).
+        InputError: no skin or animation, a scaled joint, a sparse accessor.
+        MonacaIOError: the file (or a buffer beside a .gltf) cannot be read.
+        SettingsError: ``fps`` outside [0, 1000].
+    """
+    return _core.read_gltf(os.fspath(path), float(fps), int(skin), int(animation))
+
+
+__all__ = ["format_gltf", "write_gltf", "read_gltf"]

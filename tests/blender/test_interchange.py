@@ -10,6 +10,8 @@ that keep stepped keys (issue 18, "What must be shown").
   the drawings' frames equal the BVH's within 1e-4·H. The importer keys LINEAR, so in between
   it blends; after the step docs/integrators.md gives (keys to Constant) every output frame
   matches too.
+* glTF input: Blender's own glTF export of each capture reads back with monaca.read_gltf
+  as the capture itself (Blender's bones carry rest orientations, which the reader folds).
 * Export from Blender: File › Export › glTF 2.0 with *Sampling Animations* off
   (``export_force_sampling=False``) and *Cameras* on writes the CONSTANT keys the add-on
   makes as STEP samplers, one key per drawing, the camera one per cut; with the default
@@ -193,3 +195,37 @@ def test_blender_fbx_export_bakes_every_frame(bpy_module, tmp_path: Path) -> Non
     counts = {len(fc.keyframe_points) for fc in curves}
     assert counts == {last - first + 1} and last - first + 1 > len(s.drawings)
     assert {k.interpolation for fc in curves for k in fc.keyframe_points} == {"LINEAR"}
+
+
+@pytest.mark.mocap
+def test_read_gltf_of_blenders_export_matches_the_bvh(mocap_clip: Path, bpy_module, tmp_path: Path) -> None:
+    """glTF input: a shared capture imported with Blender's BVH importer and exported with
+    File › Export › glTF 2.0 (defaults: sampled, bones with Blender's rest orientations,
+    Y up) reads back with monaca.read_gltf at the capture's rate, frame by frame equal to
+    monaca.read_bvh of the capture, root-relative, within 1e-5·H (Blender's importer reads
+    position channels as replacing the OFFSET, so the Character Creator roots differ by a
+    constant: bpy_bvh_oracle.py)."""
+    import bpy_bvh_oracle
+
+    ref = monaca.read_bvh(str(mocap_clip))
+    bpy_bvh_oracle.import_clip(mocap_clip)
+    scene = bpy_module.context.scene
+    scene.render.fps, scene.render.fps_base = int(round(ref.fps)), 1.0  # one BVH frame per scene frame
+    out = tmp_path / "blender.glb"
+    with bpy_interchange._quiet():
+        bpy_module.ops.export_scene.gltf(filepath=str(out), export_format="GLB")
+    got = monaca.read_gltf(out)
+    assert got.fps == pytest.approx(ref.fps)
+    names = list(ref.joint_names)
+    assert sorted(got.joint_names) == sorted(names)
+    idx = [list(got.joint_names).index(n) for n in names]
+    assert got.num_frames == ref.num_frames
+    P, R = got.world_positions()[:, idx], ref.world_positions()
+    H = monaca.character_height(R)
+    err = np.abs(root_relative(P) - root_relative(R)).max()
+    assert err <= 1e-5 * H, f"{err / H:.3g} H"
+    # And it converts like the BVH: the same key poses and as many drawings (an in-between
+    # may move where the file's single precision tips a choice: one on 05_13).
+    a = monaca.convert(got).schedule
+    b = monaca.convert(ref).schedule
+    assert a.keyposes == b.keyposes and len(a.drawings) == len(b.drawings)

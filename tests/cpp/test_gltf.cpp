@@ -303,3 +303,47 @@ TEST_CASE("the digest is SHA-256 (FIPS 180-4 examples: one block, the two-block 
           "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
     CHECK(sha256_hex(std::string(1000000, 'a')) == "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
+
+TEST_CASE("glTF input: a written asset reads back as the motion it holds, frame by frame") {
+    const Fixture fx;
+    for (bool binary : {true, false}) {
+        GltfOptions o;
+        o.binary = binary;
+        const Motion back = parse_gltf(format_gltf(fx.schedule, fx.drawings, o), "back.glb");
+        CHECK(back.fps() == doctest::Approx(24.0));  // extras.monaca.fps_out
+        CHECK(back.skeleton().names() == fx.drawings.skeleton().names());
+        CHECK(back.skeleton().parents() == fx.drawings.skeleton().parents());
+        REQUIRE(back.num_frames() == fx.schedule.drawings.back().out_frame + 1);
+        const Positions got = world_positions(back);
+        const Positions want = world_positions(fx.drawings);
+        const std::vector<int> shown = fx.schedule.drawing_per_out_frame();
+        for (int f = 0; f < back.num_frames(); ++f)
+            for (int j = 0; j < back.num_joints(); ++j)
+                CHECK_VEC3_NEAR(got.at(f, j), want.at(shown[static_cast<std::size_t>(f)], j), 1e-4);
+    }
+    GltfReadOptions at48;
+    at48.fps = 48.0;
+    CHECK(parse_gltf(format_gltf(fx.schedule, fx.drawings), "x", at48).num_frames() ==
+          2 * fx.schedule.drawings.back().out_frame + 1);
+}
+
+TEST_CASE("glTF input: bad files are clear errors") {
+    const Fixture fx;
+    CHECK_THROWS_AS(parse_gltf("not json", "a.gltf"), ParseError);
+    CHECK_THROWS_AS(parse_gltf("{\"asset\": {\"version\": \"1.0\"}}", "a.gltf"), ParseError);
+    CHECK_THROWS_AS(parse_gltf("{\"asset\": {\"version\": \"2.0\"}, \"x\": 1e400}", "a.gltf"), ParseError);  // fuzz_gltf's first find
+    CHECK_THROWS_AS(parse_gltf("{\"asset\": {\"version\": \"2.0\"}, \"nodes\": []}", "a.gltf"), ParseError);  // no skin
+    std::string glb = format_gltf(fx.schedule, fx.drawings);
+    CHECK_THROWS_AS(parse_gltf(glb.substr(0, glb.size() / 2), "half.glb"), ParseError);
+    GltfReadOptions o;
+    o.fps = -1;
+    CHECK_THROWS_AS(parse_gltf(glb, "x", o), SettingsError);
+    CHECK_THROWS_AS(read_gltf("/nonexistent/x.glb"), IoError);
+    try {
+        parse_gltf("{\"asset\": {\"version\": \"2.0\"}}", "named.gltf");
+        FAIL("expected ParseError");
+    } catch (const ParseError& e) {
+        CHECK(std::string(e.what()).find("named.gltf") != std::string::npos);
+        CHECK(std::string(e.what()).find("skins[0]") != std::string::npos);
+    }
+}

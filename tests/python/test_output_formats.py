@@ -8,6 +8,7 @@ neither.
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -121,3 +122,21 @@ def test_batch_writes_the_format_and_skips_up_to_date_clips(clip: Path, tmp_path
     assert [c.status for c in other.clips] == ["converted", "converted"]
     with pytest.raises(monaca.SettingsError, match="format"):
         batch.convert_tree(src, out, progress=False, format="fbx")
+
+
+def test_a_gltf_input_converts_to_any_output(clip: Path, tmp_path: Path) -> None:
+    """`monaca convert clip.glb -o OUT` reads the skinned animation (monaca.read_gltf) and
+    writes any format; `inspect` reads it too. The input here is a glTF file of our own."""
+    glb = tmp_path / "in.glb"
+    run("convert", str(clip), "-o", str(glb))
+    motion = monaca.read_gltf(glb)
+    assert motion.fps == 24.0 and list(motion.joint_names) == list(monaca.read_bvh(clip).joint_names)
+    out = tmp_path / "again.usda"
+    text = run("convert", str(glb), "-o", str(out)).stdout
+    assert f"{glb}: {motion.num_frames} frames at 24 fps" in text and out.is_file()
+    info = json.loads(run("inspect", str(glb), "--json").stdout)
+    assert info["frames"] == motion.num_frames and info["joints"] == motion.num_joints
+    bad = tmp_path / "bad.gltf"
+    bad.write_text('{"asset": {"version": "2.0"}}')
+    proc = run("convert", str(bad), "-o", str(tmp_path / "x.bvh"), check=False)
+    assert proc.returncode == 2 and "bad.gltf" in proc.stderr and "skins[0]" in proc.stderr

@@ -17,6 +17,9 @@
 //   drawing's role (key, inbetween, obake), source frame, hold, interval and cut, and the
 //   schedule's id (schedule_id: the SHA-256 of the schedule file); on the camera node, the
 //   cuts with their output frame ranges and projections.
+//
+// And glTF input (read_gltf): a skinned animation as a Motion, so that a clip that ships as
+// .glb converts like a BVH file.
 #pragma once
 
 #include "monaca/motion.hpp"
@@ -53,5 +56,31 @@ std::string format_gltf(const Schedule& schedule, const Motion& drawings, const 
 /// any other extension is a SettingsError ("path") naming both. Throws IoError on failure.
 void write_gltf(const Schedule& schedule, const Motion& drawings, const std::string& path,
                 const GltfOptions& options = {});
+
+struct GltfReadOptions {
+    /// The rate the animation is sampled at; 0: the file's own — extras.monaca.fps_out when
+    /// a MoNACA file says it, else 1 / the shortest spacing of two keys (rounded to a whole
+    /// rate when within 1 %), at most 1000. Range [0, 1000].
+    double fps = 0.0;
+    int skin = 0;       ///< which skin is the skeleton
+    int animation = 0;  ///< which animation moves it
+};
+
+/// Reads a skinned animation (issue 18's glTF input): the skin's joints become the
+/// skeleton (depth-first, parent < child, named after their nodes), the animation is
+/// sampled at options.fps (LINEAR, STEP and CUBICSPLINE as glTF §3.11 defines them) from its
+/// first key to its last. Rest orientations are folded into the rotations, as the core's
+/// identity-rest skeleton needs (docs/integrators.md): OFFSET = the rest translation in the
+/// parent's rest axes, rotation = W · L · R⁻¹ · W⁻¹ with L the animated local rotation, R the
+/// rest one and W the parent's rest world orientation; non-joint ancestors of the skeleton
+/// count as its rest frame. Joints with a translation curve (and the root) are translated
+/// joints. Scale is not supported: a joint scaled away from 1 is an InputError, as are a
+/// file without skin or animation and a sparse accessor; malformed JSON or containers are
+/// ParseErrors naming `source_name`. Buffers: the GLB chunk, base64 data URIs, and (read_gltf
+/// only) files beside a .gltf.
+Motion parse_gltf(const std::string& bytes, const std::string& source_name = "<string>",
+                  const GltfReadOptions& options = {});
+/// Reads a .glb or .gltf file (see parse_gltf). Throws IoError if it cannot be opened.
+Motion read_gltf(const std::string& path, const GltfReadOptions& options = {});
 
 }  // namespace monaca
