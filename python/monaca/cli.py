@@ -424,10 +424,10 @@ def plot(file, kind, interval, output, size_text, convention, settings_file, qui
 def batch(in_dir, out_dir, out_format, workers, force, summary_path, settings_file, quiet, **opts):
     """Convert every BVH below IN_DIR in parallel processes.
 
-    Writes the converted motion (in --format) and the schedule per clip, mirroring the input tree, skips clips
-    whose outputs are newer than their input (and made with the same settings), never stops
-    for a bad file, and ends with a table and a summary JSON (clips, drawings, time,
-    failures with their error). Exits 1 when a clip failed.
+    Writes the converted motion (in --format) and the schedule per clip, mirroring the input
+    tree, skips clips whose outputs are newer than their input (and made with the same
+    settings), never stops for a bad file, and ends with a table and a summary JSON (clips,
+    drawings, time, failures with their error). Exits 1 when a clip failed.
     """
     from . import batch as batch_mod
 
