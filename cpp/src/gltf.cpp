@@ -237,6 +237,9 @@ std::string format_gltf(const Schedule& schedule, const Motion& drawings, const 
         throw InputError("gltf: the drawings motion has " + std::to_string(drawings.num_frames()) +
                          " frames but the schedule has " + std::to_string(D) + " drawings (one frame per drawing)");
     if (J < 1) throw InputError("gltf: the skeleton has no joint");
+    if (options.mesh && J > 65535)  // JOINTS_0 is at most unsigned short (§3.7.3.1)
+        throw InputError("gltf: " + std::to_string(J) + " joints are too many for a skinned mesh (at most 65535); "
+                         "write it without the mesh");
     if (schedule.cuts.empty()) throw InputError("gltf: the schedule has no cut (a camera per cut is written)");
     for (const Cut& c : schedule.cuts) c.camera.validate();
     const Skeleton& skeleton = drawings.skeleton();
