@@ -510,10 +510,15 @@ def spacing_chart(result, path: PathLike, interval: Optional[int] = None, *,
     When the analysis has no distances for the interval (``method`` other than monaca), D
     is measured on the chosen frames with :func:`monaca.partition.segment_distances`.
 
-    Returns ``{"size", "interval", "frames", "distances", "fastest_segment", "c1", "c2"}``.
+    The title says whether C1, C2 and Eq. (2)'s "not extreme" bound hold (the largest ratio
+    of neighbouring segments' D against ``inbetweens.max_adjacent_ratio``).
+
+    Returns ``{"size", "interval", "frames", "distances", "fastest_segment", "c1", "c2",
+    "adjacent_ratio", "ratio_ok"}``.
     """
     plt = _pyplot()
     from matplotlib.lines import Line2D
+    from .partition import adjacent_ratio
     from matplotlib.patches import Patch
 
     w, h = _check_size(size)
@@ -537,6 +542,10 @@ def spacing_chart(result, path: PathLike, interval: Optional[int] = None, *,
     c2 = bool(all(d[s] <= d[s + 1] + 1e-12 for s in range(fast_seg)) and
               all(d[s + 1] <= d[s] + 1e-12 for s in range(fast_seg, m - 1)))
     time_share = np.diff(local) / float(max(local[-1], 1))
+    ratio = adjacent_ratio(d)
+    settings = result.schedule.settings if isinstance(result.schedule.settings, dict) else {}
+    bound = float(settings.get("inbetweens", {}).get("max_adjacent_ratio", 3.0))
+    ratio_ok = ratio <= bound * (1 + 1e-9)
 
     fig = plt.figure(figsize=(w / dpi, h / dpi), dpi=dpi)
     grid = fig.add_gridspec(2, 1, height_ratios=[4, 1.1], hspace=0.45, left=0.08, right=0.98, top=0.9, bottom=0.1)
@@ -585,11 +594,13 @@ def spacing_chart(result, path: PathLike, interval: Optional[int] = None, *,
     axt.axis("off")
     axt.set_title("timing chart (ticks at cumulative D)", fontsize=8, loc="left")
     ax.set_title(title or f"{_clip_name(result)}: interval {i} (frames {iv.start}-{iv.end}), {m - 1} in-betweens, "
-                 f"spacing {iv.spacing}, method {result.schedule.method}: C1 {'ok' if c1 else 'broken'}, "
-                 f"C2 {'ok' if c2 else 'broken'}", fontsize=10)
+                 f"spacing {iv.spacing}, method {result.schedule.method}:\nC1 {'ok' if c1 else 'broken'}, "
+                 f"C2 {'ok' if c2 else 'broken'}, neighbours within {bound:g}× "
+                 f"{'ok' if ratio_ok else 'broken'} (largest {ratio:.2f}×)", fontsize=10)
     size_px = _save(fig, path, dpi)
     return {"size": size_px, "interval": i, "frames": frames, "distances": d.tolist(),
-            "fastest_segment": fast_seg, "c1": c1, "c2": c2}
+            "fastest_segment": fast_seg, "c1": c1, "c2": c2, "adjacent_ratio": float(ratio),
+            "ratio_ok": bool(ratio_ok)}
 
 
 # --- contact sheet ------------------------------------------------------------------------

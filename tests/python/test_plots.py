@@ -94,6 +94,7 @@ def test_spacing_chart_shows_tsume(result, tmp_path: Path) -> None:
     assert info["fastest_segment"] == ana["fastest_segment"]
     assert info["c1"] == ana["c1"] and info["c2"] == ana["c2"]
     assert info["c1"] and info["c2"]  # MoNACA's guarantee, restated by the chart
+    assert info["ratio_ok"] and info["adjacent_ratio"] == pytest.approx(ana["adjacent_ratio"])
     assert colour_pixels(px, (255, 127, 14), 20) > 100  # the fastest segment's bar (orange)
 
 
