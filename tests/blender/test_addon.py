@@ -357,12 +357,24 @@ def test_steps(addon, bpy_module, synthetic_bvh):
     # (E) overrides chosen on the timeline
     scene.frame_set(src.frame_start + int(expect[1]) + 1)
     assert run(bpy, "override_add") == {"FINISHED"}
-    assert len(props.overrides) == 1 and props.overrides[0].interval == 1
+    # stored by the interval's start key (issue 17), handed to the core by index
+    assert len(props.overrides) == 1 and props.overrides[0].start == int(expect[1])
     props.overrides[0].use_koma = True
     props.overrides[0].koma = 2
     sj = operators.settings_json(bpy.context, src)
     assert sj["intervals"] == [{"interval": 1, "koma": 2}]
     assert sj["keyposes"]["frames"] == [int(f) for f in expect]
+    # a key added before it: the override stays on its interval (now the third)
+    scene.frame_set(src.frame_start + (int(expect[0]) + int(expect[1])) // 2)
+    assert run(bpy, "keypose_add") == {"FINISHED"}
+    sj = operators.settings_json(bpy.context, src)
+    assert sj["keyposes"]["frames"][2] == int(expect[1])
+    assert sj["intervals"] == [{"interval": 2, "koma": 2}]
+    # its start key removed: the override no longer applies to any interval
+    scene.frame_set(src.frame_start + int(expect[1]))
+    assert run(bpy, "keypose_remove") == {"FINISHED"}
+    assert "intervals" not in operators.settings_json(bpy.context, src)
+    operators.store_keyposes(props, [int(f) for f in expect], 120.0)
     assert run(bpy, "override_remove") == {"FINISHED"}
     assert len(props.overrides) == 0
 
@@ -373,10 +385,11 @@ def test_steps(addon, bpy_module, synthetic_bvh):
     assert last_result(addon, bpy) is result  # Apply reused the computed result
     out = arm.animation_data.action
     assert out.get(io_blender.PROP_OUTPUT)
-    # converting again replaces MoNACA's output, still from the source action
+    # converting again makes a new version, still from the source action; the first is kept
     assert run(bpy, "convert") == {"FINISHED"}
-    assert len([a for a in bpy.data.actions if a.get(io_blender.PROP_OUTPUT) and
-                a.get(io_blender.PROP_SOURCE) == props.source_action.name]) == 1
+    assert sorted(a.name for a in bpy.data.actions if a.get(io_blender.PROP_OUTPUT) and
+                  a.get(io_blender.PROP_SOURCE) == props.source_action.name) == [
+        "synthetic.monaca", "synthetic.monaca.001"]
     assert props.source_action.name == "synthetic"
 
 

@@ -26,6 +26,7 @@ PROP_OBAKE = "monaca_obake"            # on the armature object, keyed: 1 while 
 PROP_DRAWING = "monaca_drawing"        # on the armature object, keyed: index of the drawing
 PROP_ROLE = "monaca_role"              # keyed: 0 key, 1 in-between, 2 obake
 PROP_MARKERS = "monaca_markers"        # on the scene: "name@frame" of the markers we made
+PROP_SOURCE_FPS = "monaca_source_fps"  # on a source action: the file's rate (monaca.import_bvh)
 
 CAMERA_NAME = "MoNACA Camera"
 TRIANGLE_NAME = "MoNACA Pose Triangle"
@@ -51,13 +52,17 @@ def _enum_value(struct, prop: str, ident: str) -> int:
 # ---------------------------------------------------------------------------------------
 
 
-def check_bones(obj, translated_names: Iterable[str] = ()) -> None:
+def check_bones(obj, translated_names: Iterable[str] = (), only: Optional[Iterable[str]] = None) -> None:
     """Raises MappingError naming the bones whose settings the mapping does not model:
     rotation not inherited, a relative parent, or (for bones with location keys) location
-    in parent space."""
+    in parent space. With ``only``, just those bones (the ones the conversion reads and
+    writes): a setting elsewhere in the rig does not matter."""
     bad: List[str] = []
     tr = set(translated_names)
+    keep = None if only is None else set(only)
     for b in obj.data.bones:
+        if keep is not None and b.name not in keep:
+            continue
         if b.parent is not None and not b.use_inherit_rotation:
             bad.append(f"{b.name} (Inherit Rotation off)")
         if getattr(b, "use_relative_parent", False):
@@ -177,6 +182,7 @@ class SourcePose:
     translated: np.ndarray             # (J,) location keys (and not connected)
     scaled: np.ndarray                 # (J,) scale keys
     rotation_modes: List[str]
+    evaluated: Any = None              # an EvaluatedRead when read from the depsgraph
 
 
 _ROT_PROP = {"QUATERNION": "rotation_quaternion", "AXIS_ANGLE": "rotation_axis_angle"}
@@ -232,6 +238,136 @@ def armature_motion(monaca, obj, action, fps: float, slot_identifier: str = ""):
     arrays = mapping.motion_arrays_from_pose(rest, pose.rotation, pose.location,
                                              pose.translated, fps)
     return arrays.to_motion(monaca), rest, pose
+
+
+# ---------------------------------------------------------------------------------------
+# Reading the evaluated pose (scene.monaca.pose_source = "EVALUATED")
+# ---------------------------------------------------------------------------------------
+
+
+def full_rig(obj) -> mapping.FullRig:
+    """Every bone of the armature, depth first (for writing evaluated poses back)."""
+    rest = read_rest(obj)
+    return mapping.FullRig(rest.names, rest.parents, rest.matrix_local, rest.connected)
+
+
+@dataclass
+class EvaluatedRead:
+    """What an evaluated read sampled: the read bones (``rest``, a subset of ``rig`` with
+    parents remapped to the nearest read ancestor), per frame their pose matrices and the
+    object's matrix."""
+
+    rig: mapping.FullRig
+    rest: mapping.RestSkeleton
+    frames: np.ndarray
+    pose: np.ndarray             # (F, R, 4, 4) armature space
+    object_matrix: np.ndarray    # (F, 4, 4)
+    rotation_modes: List[str] = field(default_factory=list)
+
+
+def evaluated_subset(obj, needed: Sequence[str] = ()) -> mapping.RestSkeleton:
+    """The bones an evaluated read samples (:func:`rigs.read_bones`) as a RestSkeleton."""
+    from . import rigs  # noqa: PLC0415
+
+    rest = read_rest(obj)
+    bones = obj.data.bones
+    deform = [bones[n].use_deform for n in rest.names]
+    kept = rigs.read_bones(rest.names, rest.parents, deform, needed)
+    parents = rigs.nearest_kept_parents(rest.parents, kept)
+    return mapping.RestSkeleton([rest.names[k] for k in kept], parents,
+                                rest.matrix_local[kept], rest.connected[kept], rest.object_matrix)
+
+
+def _pose_matrices(pose_bones, idx: np.ndarray, buf: np.ndarray) -> np.ndarray:
+    pose_bones.foreach_get("matrix", buf)
+    # RNA matrices are stored column-major: the flat buffer holds each bone's columns.
+    return buf.reshape(-1, 4, 4).transpose(0, 2, 1)[idx]
+
+
+class EvaluatedReader:
+    """Samples the depsgraph's evaluated pose frame by frame (``step`` reads a few frames, so
+    a modal operator can show progress and stop; ``scene.frame_current`` is restored by
+    :meth:`finish`). Nothing in the file is changed."""
+
+    def __init__(self, context, obj, frame_range: Tuple[int, int], needed: Sequence[str] = (),
+                 source_action=None):
+        self.context = context
+        self.scene = context.scene
+        self.obj = obj
+        self.rest = evaluated_subset(obj, needed)
+        self.rig = full_rig(obj)
+        check_bones(obj, only=self.rest.names)
+        names = [pb.name for pb in obj.pose.bones]
+        where = {n: i for i, n in enumerate(names)}
+        self.idx = np.array([where[n] for n in self.rest.names], dtype=np.int64)
+        self.buf = np.empty(len(names) * 16, dtype=np.float32)
+        a, b = frame_range
+        self.frames = np.arange(int(a), int(b) + 1)
+        self.pose = np.empty((len(self.frames), len(self.idx), 4, 4))
+        self.om = np.empty((len(self.frames), 4, 4))
+        self.done = 0
+        self.saved = (self.scene.frame_current, self.scene.frame_subframe)
+        self.modes = [obj.pose.bones[n].rotation_mode for n in self.rest.names]
+        # The rig is read as it was before MoNACA: its source action (or none) instead of an
+        # output version, MoNACA's NLA tracks muted. Put back by restore().
+        ad = obj.animation_data
+        self.saved_anim = None
+        if ad is not None:
+            cur = ad.action
+            tracks = [t for t in ad.nla_tracks if t.get("monaca_track") and not t.mute]
+            if (cur is not None and cur.get(PROP_OUTPUT)) or tracks:
+                self.saved_anim = (cur, getattr(ad, "action_slot", None), tracks)
+                for t in tracks:
+                    t.mute = True
+                if cur is not None and cur.get(PROP_OUTPUT):
+                    ad.action = source_action
+
+    @property
+    def fraction(self) -> float:
+        return self.done / max(1, len(self.frames))
+
+    def step(self, count: int = 1 << 30) -> bool:
+        """Reads up to ``count`` more frames; True when every frame is read."""
+        end = min(len(self.frames), self.done + count)
+        for k in range(self.done, end):
+            self.scene.frame_set(int(self.frames[k]))
+            dg = self.context.evaluated_depsgraph_get()
+            ev = self.obj.evaluated_get(dg)
+            self.pose[k] = _pose_matrices(ev.pose.bones, self.idx, self.buf)
+            self.om[k] = np.array([list(r) for r in ev.matrix_world])
+        self.done = end
+        return self.done >= len(self.frames)
+
+    def finish(self) -> EvaluatedRead:
+        self.restore()
+        return EvaluatedRead(self.rig, self.rest, self.frames.astype(np.float64), self.pose,
+                             self.om, list(self.modes))
+
+    def restore(self) -> None:
+        if self.saved_anim is not None:
+            cur, slot, tracks = self.saved_anim
+            ad = self.obj.animation_data
+            ad.action = cur
+            if slot is not None and getattr(ad, "action_slot", None) != slot:
+                try:
+                    ad.action_slot = slot
+                except (AttributeError, TypeError, RuntimeError):
+                    pass
+            for t in tracks:
+                t.mute = False
+            self.saved_anim = None
+        self.scene.frame_set(self.saved[0], subframe=self.saved[1])
+
+
+def evaluated_motion(monaca, ev: EvaluatedRead, fps: float):
+    """(Motion, SourcePose) from an evaluated read: the core motion of the read bones."""
+    g, x = mapping.world_from_pose_matrices(ev.rest, ev.pose, ev.object_matrix)
+    arrays = mapping.motion_arrays_from_world(ev.rest, g, x, fps)
+    n = ev.rest.num_bones
+    pose = SourcePose(ev.frames, np.zeros((0, n, 3, 3)), np.zeros((0, n, 3)),
+                      ~ev.rest.connected, np.zeros(n, dtype=bool), list(ev.rotation_modes))
+    pose.evaluated = ev
+    return arrays.to_motion(monaca), pose
 
 
 # ---------------------------------------------------------------------------------------
@@ -330,11 +466,52 @@ class WriteReport:
     notes: List[str] = field(default_factory=list)
 
 
+def output_keys(obj, rest: mapping.RestSkeleton, source: SourcePose, motion,
+                out_frames: np.ndarray) -> Tuple[mapping.RestSkeleton, mapping.PoseKeys]:
+    """The pose channels of the converted motion at ``out_frames``, for the bones the source
+    was read from: the action's own channels (ACTION), or, for an evaluated read, the
+    channels that show the same world pose through the armature's hierarchy with the
+    object where it is now (visual keys)."""
+    rot = np.asarray(motion.rotations)[out_frames]
+    tr = np.asarray(motion.translations)
+    tr = tr[out_frames] if tr.size else np.zeros((len(out_frames), 0, 3))
+    ev = source.evaluated
+    if ev is None:
+        return rest, mapping.pose_from_motion_arrays(rest, list(motion.joint_names), rot,
+                                                     list(motion.translated_joints), tr)
+    g, x = mapping.core_world(ev.rest, list(motion.joint_names), rot,
+                              list(motion.translated_joints), tr, list(motion.parents),
+                              np.asarray(motion.offsets))
+    mw = np.array([list(r) for r in obj.matrix_world])
+    return ev.rest, mapping.basis_from_world(ev.rig, ev.rest.names, g, x, mw)
+
+
+def push_to_nla(id_block, action, frame_start: float, tag: str = "monaca_track"):
+    """Puts ``action`` on a NLA track of its own (named after it) and mutes the tracks of
+    earlier MoNACA versions, so the newest plays; the block then has no active action (the
+    NLA shows the version). Earlier tracks and their actions are kept."""
+    ad = id_block.animation_data or id_block.animation_data_create()
+    for t in ad.nla_tracks:
+        if t.get(tag):
+            t.mute = True
+    track = ad.nla_tracks.new()
+    track.name = action.name
+    track[tag] = 1
+    strip = track.strips.new(action.name, int(round(frame_start)), action)
+    slot = getattr(ad, "action_slot", None)
+    if slot is not None and hasattr(strip, "action_slot") and strip.action_slot is None:
+        strip.action_slot = slot
+    ad.action = None
+    return track
+
+
 def write_pose_action(obj, rest: mapping.RestSkeleton, source: SourcePose, result,
-                      timing: OutputTiming, source_action) -> WriteReport:
-    """A NEW action on the armature with a key per drawing for every bone (CONSTANT), the
-    obake / drawing / role flags keyed as custom properties. The source action is never
-    touched; a previous MoNACA output action assigned to the armature is replaced."""
+                      timing: OutputTiming, source_action, *, nla: bool = False) -> WriteReport:
+    """A NEW action on the armature with a key per drawing for every read bone (CONSTANT),
+    the obake / drawing / role flags keyed as custom properties. Non-destructive: the source
+    action and every earlier MoNACA version are kept as they are (the new one is named
+    ``<source>.monaca``, then ``.monaca.001`` … by Blender's naming, and kept with a fake
+    user); with ``nla`` it goes on a NLA track of its own."""
     schedule = result.schedule
     motion = result.motion
     drawings = list(schedule.drawings)
@@ -345,14 +522,10 @@ def write_pose_action(obj, rest: mapping.RestSkeleton, source: SourcePose, resul
         raise mapping.MappingError(
             f"the converted motion has {motion.num_frames} frames but a drawing starts at "
             f"output frame {int(out_frames.max())}")
-    rot = np.asarray(motion.rotations)[out_frames]
-    tr = np.asarray(motion.translations)
-    tr = tr[out_frames] if tr.size else np.zeros((len(out_frames), 0, 3))
-    keys = mapping.pose_from_motion_arrays(rest, list(motion.joint_names), rot,
-                                           list(motion.translated_joints), tr)
+    bones, keys = output_keys(obj, rest, source, motion, out_frames)
     write_location = keys.translated | source.translated
     frames = timing.scene_frames(out_frames)
-    channels = mapping.pose_channel_keys(rest, keys, frames, source.rotation_modes,
+    channels = mapping.pose_channel_keys(bones, keys, frames, source.rotation_modes,
                                          write_location, source.scaled,
                                          escape=bpy.utils.escape_identifier)
     roles = [d.role for d in drawings]
@@ -363,14 +536,7 @@ def write_pose_action(obj, rest: mapping.RestSkeleton, source: SourcePose, resul
             obj[prop] = 0
         channels.append(mapping.ChannelKeys(f'["{prop}"]', 0, frames, np.array(values), "MoNACA"))
 
-    ad = obj.animation_data
-    old = ad.action if ad is not None else None
-    name = f"{source_action.name}.monaca"
-    if old is not None and old != source_action and old.get(PROP_OUTPUT):
-        name = old.name
-        old.name = name + ".old"
-        bpy.data.actions.remove(old)
-    action, coll, _slot = assign_new_action(obj, name)
+    action, coll, _slot = assign_new_action(obj, f"{source_action.name}.monaca")
     action[PROP_OUTPUT] = 1
     action[PROP_SOURCE] = source_action.name
     try:
@@ -378,8 +544,20 @@ def write_pose_action(obj, rest: mapping.RestSkeleton, source: SourcePose, resul
     except Exception:  # an older package without the schedule JSON writer
         pass
     n = write_channels(coll, channels, [KEY_TYPES.get(r, "BREAKDOWN") for r in roles])
-    action.use_fake_user = False
+    action.use_fake_user = True  # a version the user does not show any more stays in the file
+    if nla:
+        push_to_nla(obj, action, timing.frame_start)
     return WriteReport(action=action, keys=n, drawings=len(drawings))
+
+
+def constrained_bones(obj, names: Sequence[str]) -> List[str]:
+    """The bones among ``names`` with an active constraint (it overrides their keys)."""
+    out = []
+    for n in names:
+        pb = obj.pose.bones.get(n)
+        if pb is not None and any(not c.mute and c.influence > 0 for c in pb.constraints):
+            out.append(n)
+    return out
 
 
 def clear_markers(scene) -> None:
@@ -433,10 +611,11 @@ def _field(obj, key):
 
 
 def write_camera(scene, cuts: Sequence[Tuple[float, Any]], height: float,
-                 camera_obj=None) -> Tuple[Any, int]:
+                 camera_obj=None, *, nla: bool = False) -> Tuple[Any, int]:
     """Animates a camera with one key per cut (CONSTANT): ``cuts`` is (scene frame, core
-    camera) per cut. Uses (and replaces the animation of) MoNACA's own camera unless
-    ``camera_obj`` is given. Returns (camera object, number of cuts)."""
+    camera) per cut, in a NEW action (``MoNACA Camera.monaca``, ``.001`` …; the earlier
+    versions are kept, with ``nla`` each on a NLA track of its own). Uses MoNACA's own camera
+    unless ``camera_obj`` is given. Returns (camera object, number of cuts)."""
     cam = camera_obj or ensure_camera(scene)
     res = (scene.render.resolution_x, scene.render.resolution_y)
     sensor = (cam.data.sensor_width, cam.data.sensor_height)
@@ -454,11 +633,9 @@ def write_camera(scene, cuts: Sequence[Tuple[float, Any]], height: float,
         for (_, c), p in zip(cuts, poses))
     cam.data.clip_start = max(1e-4, 0.01 * height)
     cam.data.clip_end = max(cam.data.clip_end, 4.0 * dist + 4.0 * height)
-    ad = cam.animation_data
-    if ad is not None and ad.action is not None and ad.action.get(PROP_OUTPUT):
-        bpy.data.actions.remove(ad.action)
     action, coll, _ = assign_new_action(cam, f"{cam.name}.monaca")
     action[PROP_OUTPUT] = 1
+    action.use_fake_user = True  # earlier versions of the camera are kept
     channels = [mapping.ChannelKeys("location", i, frames, loc[:, i], "Camera") for i in range(3)]
     channels += [mapping.ChannelKeys("rotation_quaternion", i, frames, q[:, i], "Camera")
                  for i in range(4)]
@@ -467,13 +644,65 @@ def write_camera(scene, cuts: Sequence[Tuple[float, Any]], height: float,
     scales = np.array([p.ortho_scale for p in poses])
     dad = cam.data.animation_data
     if dad is not None and dad.action is not None and dad.action.get(PROP_OUTPUT):
-        bpy.data.actions.remove(dad.action)
+        dad.action = None  # the earlier version's lens keys stay in their own action
     if np.ptp(lens) > 1e-9 or np.ptp(scales) > 1e-9:
-        daction, dcoll, _ = assign_new_action(cam.data, f"{cam.data.name}.monaca")
+        daction, dcoll, _ = assign_new_action(cam.data, f"{cam.name} Lens.monaca")
         daction[PROP_OUTPUT] = 1
+        daction.use_fake_user = True
         write_channels(dcoll, [mapping.ChannelKeys("lens", 0, frames, lens, "Lens"),
                                mapping.ChannelKeys("ortho_scale", 0, frames, scales, "Lens")])
+    if nla:
+        push_to_nla(cam, action, float(frames[0]))
     return cam, len(cuts)
+
+
+CUTS_COLLECTION = "MoNACA Cuts"
+
+
+def write_cut_cameras(scene, cuts: Sequence[Tuple[float, Any]], height: float,
+                      version: str) -> List[Any]:
+    """One still camera per cut, in a collection of its own per version (``MoNACA Cuts``
+    > ``<version>``; earlier versions' collections are kept, hidden), and a timeline marker
+    ``C1``, ``C2`` … at each cut's first frame bound to its camera, so Blender's marker
+    camera switching shows the cuts. Returns the cameras."""
+    parent = bpy.data.collections.get(CUTS_COLLECTION)
+    if parent is None:
+        parent = bpy.data.collections.new(CUTS_COLLECTION)
+    if scene.collection.children.get(parent.name) is None:
+        scene.collection.children.link(parent)
+    for c in parent.children:
+        c.hide_viewport = True
+        c.hide_render = True
+    coll = bpy.data.collections.new(f"{version} cuts")
+    parent.children.link(coll)
+    res = (scene.render.resolution_x, scene.render.resolution_y)
+    cams = []
+    for i, (frame, core_cam) in enumerate(cuts):
+        data = bpy.data.cameras.new(f"MoNACA Cut {i + 1}")
+        cam = bpy.data.objects.new(f"MoNACA Cut {i + 1}", data)
+        coll.objects.link(cam)
+        pose = mapping.camera_pose(core_cam, res, (data.sensor_width, data.sensor_height))
+        cam.rotation_mode = "QUATERNION"
+        cam.location = pose.location
+        cam.rotation_quaternion = pose.rotation
+        data.type = "ORTHO" if pose.orthographic else "PERSP"
+        data.sensor_fit = pose.sensor_fit
+        data.lens = pose.lens
+        data.ortho_scale = pose.ortho_scale
+        dist = float(np.linalg.norm(mapping.blender_from_core_points(
+            np.asarray(_field(core_cam, "target"), float)) - np.asarray(pose.location)))
+        data.clip_start = max(1e-4, 0.01 * height)
+        data.clip_end = max(data.clip_end, 4.0 * dist + 4.0 * height)
+        cam["monaca_cut"] = i
+        cam["monaca_version"] = version
+        cams.append(cam)
+    made = list(scene.get(PROP_MARKERS, []))
+    for i, ((frame, _), cam) in enumerate(zip(cuts, cams)):
+        m = scene.timeline_markers.new(f"C{i + 1}", frame=int(round(frame)))
+        m.camera = cam
+        made.append(f"{m.name}@{m.frame}")
+    scene[PROP_MARKERS] = made
+    return cams
 
 
 def write_speed_graph(scene, frames: np.ndarray, speed: np.ndarray, filtered: np.ndarray):
@@ -550,4 +779,6 @@ def retime_pose_triangle(schedule, timing: "OutputTiming") -> None:
 __all__ = ["is_slotted", "read_rest", "read_action", "armature_motion", "action_fcurves_for_read",
            "assign_new_action", "write_channels", "write_pose_action", "OutputTiming",
            "schedule_markers", "add_markers", "clear_markers", "write_camera", "ensure_camera",
-           "write_speed_graph", "write_pose_triangle", "SourcePose", "WriteReport"]
+           "write_speed_graph", "write_pose_triangle", "SourcePose", "WriteReport",
+           "EvaluatedReader", "EvaluatedRead", "evaluated_motion", "write_cut_cameras",
+           "push_to_nla", "constrained_bones", "output_keys"]

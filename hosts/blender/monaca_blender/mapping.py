@@ -547,6 +547,162 @@ def pose_from_motion_arrays(
     return PoseKeys(rotation=matrix_to_quat_wxyz(b), location=loc, translated=translated)
 
 
+# ---------------------------------------------------------------------------------------
+# Evaluated poses (scene.monaca.pose_source = "EVALUATED")
+# ---------------------------------------------------------------------------------------
+#
+# Blender's evaluated pose of a bone is its armature-space matrix ``P_j`` (``pose_bone.matrix``,
+# after constraints, IK, drivers and the NLA) and the object's ``matrix_world`` ``M`` of that
+# frame (object motion included). In core axes the world rotation (rest -> pose) and the
+# head are
+#
+#     G_j = A · Q · P_j,rot · R_j^T · A^T,      x_j = A · (M · head_j)
+#
+# with Q the rotation of M (uniform scale s). The core motion is then the local rotation
+# ``q_j = G_p^T G_j`` and the local offset ``o_j = G_p^T (x_j - x_p)`` per frame; a joint whose
+# offset stays at its rest offset keeps it, any other (the root, stretchy or copy-location
+# bones) is a translated joint. The read bones may be a subset of the armature (the deform
+# bones, or only the chains the roles need): ``parents`` then name the nearest read ancestor.
+
+
+def world_from_pose_matrices(rest: RestSkeleton, pose: np.ndarray,
+                             object_matrices: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    """(F, J, 4, 4) armature-space pose matrices and (F, 4, 4) object matrices -> the core
+    world rotations G (F, J, 3, 3) and positions x (F, J, 3)."""
+    pose = np.asarray(pose, dtype=np.float64)
+    om = np.asarray(object_matrices, dtype=np.float64)
+    f, j = pose.shape[:2]
+    if pose.shape[2:] != (4, 4) or om.shape != (f, 4, 4) or j != rest.num_bones:
+        raise MappingError(f"evaluated pose arrays: expected ({f}, {rest.num_bones}, 4, 4) and "
+                           f"({f}, 4, 4), got {pose.shape} and {om.shape}")
+    a = AXIS_CORE_FROM_BLENDER
+    g = np.empty((f, j, 3, 3))
+    x = np.empty((f, j, 3))
+    r_t = np.swapaxes(rest.rest_rotation, -1, -2)
+    for k in range(f):
+        q, _s, _t = object_similarity(om[k])
+        prot = orthonormalize(pose[k, :, :3, :3])  # drop any pose scale (not in the core)
+        g[k] = a @ q @ prot @ r_t @ a.T
+        heads = pose[k, :, :3, 3] @ om[k, :3, :3].T + om[k, :3, 3]
+        x[k] = heads @ a.T
+    return g, x
+
+
+def motion_arrays_from_world(rest: RestSkeleton, world_rotations: np.ndarray,
+                             positions: np.ndarray, fps: float,
+                             tol: Optional[float] = None) -> MotionArrays:
+    """Core world rotations (F, J, 3, 3) and positions (F, J, 3) of the bones of ``rest`` ->
+    the core motion (local rotations, rest offsets, translated joints where an offset moves
+    by more than ``tol``; default 1e-5 of the largest rest offset)."""
+    g = np.asarray(world_rotations, dtype=np.float64)
+    x = np.asarray(positions, dtype=np.float64)
+    f, j = g.shape[:2]
+    offsets = rest_offsets(rest)
+    local = np.empty_like(g)
+    loc = np.empty((f, j, 3))
+    for b, p in enumerate(rest.parents):
+        if p < 0:
+            local[:, b] = g[:, b]
+            loc[:, b] = x[:, b]
+        else:
+            gp_t = np.swapaxes(g[:, p], -1, -2)
+            local[:, b] = gp_t @ g[:, b]
+            loc[:, b] = np.einsum("fab,fb->fa", gp_t, x[:, b] - x[:, p])
+    scale = max(1e-12, float(np.abs(offsets[1:]).max()) if j > 1 else 1.0)
+    tol = 1e-5 * scale if tol is None else float(tol)
+    tr = [b for b, p in enumerate(rest.parents)
+          if p < 0 or float(np.abs(loc[:, b] - offsets[b]).max()) > tol]
+    rotations = wxyz_to_xyzw(matrix_to_quat_wxyz(local))
+    return MotionArrays(joint_names=list(rest.names), parents=list(rest.parents),
+                        offsets=offsets, fps=float(fps), rotations=rotations,
+                        translated_joints=tr, translations=loc[:, tr].copy())
+
+
+def core_world(rest: RestSkeleton, joint_names: Sequence[str], rotations_xyzw: np.ndarray,
+               translated_joints: Sequence[int], translations: np.ndarray,
+               parents: Sequence[int], offsets: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    """The core's forward kinematics (G_j = G_p q_j, x_j = x_p + G_p o_j) for the joints
+    named like the bones of ``rest``: world rotations (F, J, 3, 3) and positions (F, J, 3),
+    bones in ``rest`` order."""
+    names = list(joint_names)
+    q = quat_wxyz_to_matrix(xyzw_to_wxyz(np.asarray(rotations_xyzw, dtype=np.float64)))
+    f, jm = q.shape[:2]
+    local = np.tile(np.asarray(offsets, dtype=np.float64), (f, 1, 1))
+    tm = np.asarray(translations, dtype=np.float64)
+    for c, jj in enumerate(translated_joints):
+        local[:, jj] = tm[:, c]
+    g = np.empty_like(q)
+    x = np.empty((f, jm, 3))
+    for b, p in enumerate(parents):
+        if p < 0:
+            g[:, b] = q[:, b]
+            x[:, b] = local[:, b]
+        else:
+            g[:, b] = g[:, p] @ q[:, b]
+            x[:, b] = x[:, p] + np.einsum("fab,fb->fa", g[:, p], local[:, b])
+    where = {n: i for i, n in enumerate(names)}
+    missing = [b for b in rest.names if b not in where]
+    if missing:
+        raise MappingError(f"the motion has no joint for bone(s) {', '.join(missing[:8])}")
+    col = [where[b] for b in rest.names]
+    return g[:, col], x[:, col]
+
+
+@dataclass
+class FullRig:
+    """Every bone of an armature (not only the read ones), for writing evaluated poses back:
+    ``names``/``parents`` (depth first), ``matrix_local`` (J, 4, 4), ``connected``."""
+
+    names: List[str]
+    parents: List[int]
+    matrix_local: np.ndarray
+    connected: np.ndarray
+
+
+def basis_from_world(rig: FullRig, read: Sequence[str], world_rotations: np.ndarray,
+                     positions: np.ndarray, object_matrix: np.ndarray) -> PoseKeys:
+    """Core world rotations (F, R, 3, 3) and positions (F, R, 3) of the ``read`` bones ->
+    their pose channels (``matrix_basis`` rotation as (w, x, y, z), location) under an
+    object at ``object_matrix``, through the armature's real hierarchy
+    ``Basis_j = (P_p · L_p^-1 · L_j)^-1 · P_j``; bones that are not read are taken at rest
+    (identity basis). The inverse of :func:`world_from_pose_matrices` for full inheritance.
+    Rows of the result follow ``read``."""
+    g = np.asarray(world_rotations, dtype=np.float64)
+    x = np.asarray(positions, dtype=np.float64)
+    f = g.shape[0]
+    a = AXIS_CORE_FROM_BLENDER
+    q, s, t = object_similarity(object_matrix)
+    L = np.asarray(rig.matrix_local, dtype=np.float64)
+    Linv = np.linalg.inv(L)
+    index = {n: i for i, n in enumerate(rig.names)}
+    rpos = {n: i for i, n in enumerate(read)}
+    P = np.tile(np.eye(4), (f, len(rig.names), 1, 1))
+    rot = np.empty((f, len(read), 3, 3))
+    loc = np.zeros((f, len(read), 3))
+    for j, name in enumerate(rig.names):
+        p = rig.parents[j]
+        parent_frame = L[j] if p < 0 else P[:, p] @ Linv[p] @ L[j]       # (4,4) or (F,4,4)
+        parent_frame = np.broadcast_to(parent_frame, (f, 4, 4))
+        r = rpos.get(name)
+        if r is None:
+            P[:, j] = parent_frame                                        # at rest
+            continue
+        want = np.tile(np.eye(4), (f, 1, 1))
+        want[:, :3, :3] = q.T @ a.T @ g[:, r] @ a @ L[j, :3, :3]          # P_rot
+        head_world = x[:, r] @ a                                          # A^T x (row form)
+        want[:, :3, 3] = ((head_world - t) / s) @ q                       # M^-1 (Q^T (.-t)/s)
+        basis = np.linalg.inv(parent_frame) @ want
+        if rig.connected[j]:  # Blender ignores a connected bone's location: the head stays
+            basis[:, :3, 3] = 0.0
+            want = parent_frame @ basis
+        P[:, j] = want
+        rot[:, r] = basis[:, :3, :3]
+        loc[:, r] = basis[:, :3, 3]
+    translated = np.array([not rig.connected[index[n]] for n in read], dtype=bool)
+    return PoseKeys(rotation=matrix_to_quat_wxyz(rot, polar=True), location=loc,
+                    translated=translated)
+
+
 def core_from_blender_points(points: np.ndarray) -> np.ndarray:
     """Blender world points (…, 3) -> core axes."""
     return np.asarray(points, dtype=np.float64) @ AXIS_CORE_FROM_BLENDER.T
@@ -777,6 +933,11 @@ __all__ = [
     "camera_pose",
     "core_camera_from_blender",
     "pose_channel_keys",
+    "world_from_pose_matrices",
+    "motion_arrays_from_world",
+    "core_world",
+    "FullRig",
+    "basis_from_world",
     "out_frame_to_scene",
     "interleave_co",
 ]

@@ -37,9 +37,18 @@ class MONACA_UL_contacts(UIList):
 
 
 class MONACA_UL_overrides(UIList):
-    def draw_item(self, _context, layout, _data, item, _icon, _active_data, _active_propname, _index):
+    def draw_item(self, context, layout, _data, item, _icon, _active_data, _active_propname, _index):
+        props = context.scene.monaca
+        wfps = getattr(props, "analysis_fps", 120.0)
+        k = props.keyposes_fps or wfps
+        keys = sorted({int(round(f.frame * wfps / k)) for f in props.keyposes})
         used = [f for f, _ in st.OVERRIDE_FIELDS if getattr(item, f"use_{f}", False)]
-        layout.label(text=f"Interval {item.interval}: {', '.join(used) or '(nothing yet)'}")
+        if item.start in keys[:-1]:
+            where = f"From K{keys.index(item.start) + 1}"
+        else:
+            where = "No key here any more"
+            layout.alert = True
+        layout.label(text=f"{where} (working {item.start}): {', '.join(used) or '(nothing yet)'}")
 
 
 class _MonacaPanel:
@@ -79,6 +88,14 @@ class MONACA_PT_main(_MonacaPanel, Panel):
             return
         layout.label(text=status.message, icon="CHECKMARK")
         props = context.scene.monaca
+        warning = rate_check(context)
+        if warning:
+            box = layout.box()
+            box.alert = True
+            box.label(text="Source rate?", icon="ERROR")
+            col = box.column(align=True)
+            for line in _wrap(warning, 48)[:6]:
+                col.label(text=line)
         row = layout.row(align=True)
         row.scale_y = 1.4
         row.operator("monaca.convert", icon="PLAY")
@@ -97,8 +114,14 @@ class MONACA_PT_character(_StepPanel, Panel):
         layout.prop(props, "character")
         obj = props.character
         col = layout.column()
+        col.prop(props, "pose_source")
+        if props.pose_source == "EVALUATED":
+            col.prop(props, "evaluated_fast")
         col.prop(props, "source_action")
         col.prop(props, "source_fps")
+        rec = props.source_action.get("monaca_source_fps") if props.source_action else None
+        if not props.source_fps and rec:
+            col.label(text=f"Recorded rate: {float(rec):g} fps", icon="INFO")
         _setting(col, props, "analysis.fps")
         _setting(col, props, "method")
         row = layout.row()
@@ -199,7 +222,7 @@ class MONACA_PT_inbetweens(_StepPanel, Panel):
         if 0 <= props.overrides_index < len(props.overrides):
             o = props.overrides[props.overrides_index]
             box = layout.box()
-            box.prop(o, "interval")
+            box.prop(o, "start")
             for fname, _ in st.OVERRIDE_FIELDS:
                 if not hasattr(o, fname):
                     continue
@@ -248,7 +271,41 @@ class MONACA_PT_apply(_StepPanel, Panel):
         layout = self.layout
         props = context.scene.monaca
         layout.prop(props, "fit_scene")
+        layout.prop(props, "output_nla")
+        layout.prop(props, "cut_cameras")
         layout.operator("monaca.apply", icon="CHECKMARK")
+
+
+_RATE_CACHE: dict = {}
+
+
+def rate_check(context) -> str:
+    """The rate warning for the panel: the last read's, or (cached per character, action and
+    rate) a read of the action when the rate would be the scene's and nothing was read yet."""
+    props = context.scene.monaca
+    if props.rate_warning:
+        return props.rate_warning
+    obj = props.character
+    if props.source_fps > 0 or obj is None or obj.type != "ARMATURE":
+        return ""
+    ad = obj.animation_data
+    action = ad.action if ad is not None else None
+    if action is None or action.get("monaca_output") or action.get("monaca_source_fps"):
+        return ""
+    fps = props.assumed_fps or context.scene.render.fps / context.scene.render.fps_base
+    key = (obj.name, action.name, float(fps), tuple(action.frame_range))
+    if key not in _RATE_CACHE:
+        _RATE_CACHE.clear()
+        try:
+            import monaca  # noqa: PLC0415
+
+            from . import io_blender, rigs  # noqa: PLC0415
+
+            motion, _rest, _pose = io_blender.armature_motion(monaca, obj, action, fps)
+            _RATE_CACHE[key] = rigs.rate_warning(motion.world_positions(), fps)
+        except Exception:  # a rig the reader cannot map: the operators will say so
+            _RATE_CACHE[key] = ""
+    return _RATE_CACHE[key]
 
 
 def _wrap(text: str, width: int):

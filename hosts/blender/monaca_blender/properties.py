@@ -120,9 +120,26 @@ class MonacaContact(PropertyGroup):
 
 
 class MonacaOverride(PropertyGroup):
-    """One key interval's own choices (``Settings.intervals[]``); fields are generated."""
+    """One key interval's own choices (``Settings.intervals[]``); fields are generated. The
+    interval is kept by its start key (a working-rate frame), not its index, so adding or
+    removing a key elsewhere leaves the override on its interval."""
 
-    interval: IntProperty(name="Interval", min=0, description="index of the key interval")
+    start: IntProperty(name="Start Key", min=0,
+                       description="working-rate frame of the key pose the interval starts at")
+
+
+def _character_changed(self, context) -> None:
+    """A new character: nothing of the previous one's state may reach the core."""
+    reset_state(self, keep_rate=False)
+    self.source_action = None
+    self.source_slot = ""
+    self.state_key = ""
+    try:
+        from . import operators  # noqa: PLC0415
+
+        operators._RESULTS.pop(context.scene.name, None)
+    except Exception:
+        pass
 
 
 class MonacaSettings(PropertyGroup):
@@ -130,7 +147,26 @@ class MonacaSettings(PropertyGroup):
 
     # (A) the character
     character: PointerProperty(name="Character", type=bpy.types.Object, poll=_poll_armature,
+                               update=_character_changed,
                                description="the armature whose action is converted")
+    pose_source: EnumProperty(
+        name="Pose Source", default="ACTION",
+        items=[("ACTION", "Action", "the action's own F-Curves (a capture, a hand-keyed take)"),
+               ("EVALUATED", "Evaluated Rig",
+                "the evaluated pose frame by frame: constraints, IK, drivers, the NLA and the "
+                "object's motion count (production rigs); reads the deform bones")])
+    evaluated_fast: BoolProperty(
+        name="Only Role Bones", default=False,
+        description="evaluated read: only the bones the roles need (the role bones and the "
+                    "chains between them), fewer bones to bake and convert")
+    assumed_fps: FloatProperty(name="Assumed Rate", default=0.0, options={"HIDDEN"},
+                               description="the scene rate when the source was first read")
+    rate_warning: StringProperty(name="Rate Warning", options={"HIDDEN"})
+    state_key: StringProperty(name="State Of", options={"HIDDEN"},
+                              description="character, action and pose source the state is for")
+    source_frame_start: IntProperty(options={"HIDDEN"})
+    source_frame_end: IntProperty(options={"HIDDEN"})
+    source_range_set: BoolProperty(options={"HIDDEN"})
     source_action: PointerProperty(name="Source Action", type=bpy.types.Action,
                                    description="the action read (never changed); set from the "
                                                "character's action the first time")
@@ -175,6 +211,14 @@ class MonacaSettings(PropertyGroup):
         name="Fit Scene", default=True,
         description="set the scene's frame rate to the output rate and its range to the result")
     set_active_camera: BoolProperty(name="Make Camera Active", default=True)
+    output_nla: BoolProperty(
+        name="NLA Track per Version", default=False,
+        description="put each Apply's action (and camera action) on a NLA track of its own; "
+                    "earlier versions' tracks are muted, never removed")
+    cut_cameras: BoolProperty(
+        name="Camera per Cut", default=False,
+        description="also make one still camera per cut and bind it to a marker at the cut "
+                    "(Blender's marker camera switching), besides the animated camera")
     schedule_json: StringProperty(name="Schedule", description="the last computed schedule (JSON)")
     last_summary: StringProperty(name="Summary")
 
@@ -226,10 +270,31 @@ def role_overrides(props) -> Dict[str, str]:
     return {r.role: r.bone for r in props.roles if r.bone}
 
 
-def interval_overrides(props) -> List[Dict[str, Any]]:
+def reset_state(props, *, keep_rate: bool = True) -> None:
+    """Forgets what was made for another character or action: roles, contacts, key poses,
+    overrides, the last schedule, the remembered frame range and (unless ``keep_rate``) the
+    source rate."""
+    props.roles.clear()
+    props.contacts.clear()
+    props.keyposes.clear()
+    props.keyposes_edited = False
+    props.keyposes_fps = 0.0
+    props.overrides.clear()
+    props.overrides_index = 0
+    props.schedule_json = ""
+    props.last_summary = ""
+    props.rate_warning = ""
+    props.source_range_set = False
+    if not keep_rate:
+        props.source_fps = 0.0
+        props.assumed_fps = 0.0
+
+
+def override_values(props) -> List[Dict[str, Any]]:
+    """The overrides as ``{"start": key frame, <field>: value …}`` (the ticked fields)."""
     out = []
     for o in props.overrides:
-        d: Dict[str, Any] = {"interval": int(o.interval)}
+        d: Dict[str, Any] = {"start": int(o.start)}
         for fname, _ in st.OVERRIDE_FIELDS:
             if getattr(o, f"use_{fname}", False):
                 d[fname] = getattr(o, fname)
@@ -238,4 +303,4 @@ def interval_overrides(props) -> List[Dict[str, Any]]:
 
 
 __all__ = ["MonacaSettings", "register", "unregister", "setting_values", "role_overrides",
-           "interval_overrides", "TABLE", "label"]
+           "override_values", "reset_state", "TABLE", "label"]
