@@ -13,7 +13,18 @@ ctest --test-dir build/cpp --output-on-failure
 bash scripts/sanitize.sh
 bash scripts/fuzz.sh 60
 
+# One extension zip for every Blender (issue 17): a cp311 wheel (Blender 4.2-5.0) and a cp313
+# wheel (5.1-5.3, built in the 5.3.1 venv), manylinux-repaired; each Blender run installs it.
+bash scripts/test_blender53.sh --setup
+.venv/bin/python -m pip install -q --disable-pip-version-check auditwheel patchelf
+.venv/bin/python hosts/blender/build_extension.py --python .venv/bin/python \
+  --python .venv-blender53/bin/python --output-dir build/extension
+MONACA_TEST_ZIP="$PWD/build/extension/$(ls build/extension | grep '^monaca_blender-.*\.zip$' | head -1)"
+export MONACA_TEST_ZIP
+
 # The Blender oracle must run, not be skipped, wherever this script runs (CI included).
 MONACA_REQUIRE_BLENDER=1 .venv/bin/python -m pytest "$@"
 # The add-on and the FK oracle under Blender 4.2 LTS as well (its own venv: bpy pins numpy).
 bash scripts/test_blender42.sh
+# The add-on under Blender 5.3.1 (Python 3.13, its own venv).
+bash scripts/test_blender53.sh

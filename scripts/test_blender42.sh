@@ -12,4 +12,4 @@ py=$venv/bin/python
 $py -m pip install -q --disable-pip-version-check "bpy==4.2.0" "numpy>=1.26,<2" pytest scipy \
   "scikit-build-core>=0.10" "pybind11>=2.12"
 $py -m pip install -q --disable-pip-version-check --no-build-isolation --config-settings=build-dir=build/blender42 .
-MONACA_BPY_HARD_EXIT=1 MONACA_REQUIRE_BLENDER=1 $py -m pytest -q -p no:cacheprovider tests/blender/test_addon.py tests/blender/test_fk_vs_blender.py "$@"
+MONACA_BPY_HARD_EXIT=1 MONACA_REQUIRE_BLENDER=1 $py -m pytest -q -p no:cacheprovider tests/blender/test_addon.py tests/blender/test_addon_install.py tests/blender/test_fk_vs_blender.py "$@"

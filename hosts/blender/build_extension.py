@@ -1,21 +1,29 @@
 """Builds the Blender extension zip: ``dist/monaca_blender-<version>.zip``.
 
-    .venv/bin/python hosts/blender/build_extension.py            # bundle a freshly built wheel
-    .venv/bin/python hosts/blender/build_extension.py --wheel W  # bundle an existing wheel
+    .venv/bin/python hosts/blender/build_extension.py            # a wheel for this Python
+    .venv/bin/python hosts/blender/build_extension.py \
+        --python .venv/bin/python --python .venv-blender53/bin/python   # cp311 + cp313
+    .venv/bin/python hosts/blender/build_extension.py --wheel W [--wheel W2]  # existing wheels
     .venv/bin/python hosts/blender/build_extension.py --no-wheel # use the environment's monaca
 
 Steps: stage hosts/blender/monaca_blender/ (sources and blender_manifest.toml) under
-build/blender-extension/, build the ``monaca`` wheel from this checkout (``pip wheel``,
-reusing the incremental CMake build directory and the dev-install lock), add it to the
-manifest (``wheels``, ``platforms``), then pack the zip with Blender's own extension builder
-(``blender_ext.py build`` from the installed ``bpy`` package or a Blender found on PATH,
-which also validates the manifest); without one, a plain zip with the same layout.
+build/blender-extension/, build one ``monaca`` wheel per ``--python`` from this checkout
+(``pip wheel``, reusing each Python's incremental CMake build directory and the dev-install
+lock), make each a manylinux wheel with ``auditwheel repair`` where auditwheel is installed
+(``pip install auditwheel patchelf``; ``--no-manylinux`` keeps the plain ``linux_x86_64``
+tag), list them in the manifest (``wheels``, ``platforms``), then pack the zip with
+Blender's own extension builder (``blender_ext.py build`` from the installed ``bpy`` package
+or a Blender found on PATH, which also validates the manifest); without one, a plain zip
+with the same layout.
+
+Blender picks the wheel for its own Python when it installs the zip: 4.2-5.0 run Python
+3.11, 5.1-5.3 Python 3.13, so one zip with a cp311 and a cp313 wheel serves 4.2 LTS to 5.3.
+The zip is marked for the platforms its wheels were built for (here: linux-x64); wheels for
+other platforms are built on those platforms and passed with ``--wheel`` (hosts/blender/
+README.md).
 
 Install in Blender: Edit > Preferences > Get Extensions > Install from Disk…, or
 ``blender --command extension install-file -r user_default -e dist/monaca_blender-<version>.zip``.
-
-The bundled wheel is a compiled module for one Python and platform (the one that built
-it: CPython 3.11 for Blender 4.2-5.0); the zip is marked for that platform only.
 """
 
 from __future__ import annotations
@@ -23,13 +31,14 @@ from __future__ import annotations
 import argparse
 import contextlib
 import glob
+import os
 import re
 import shutil
 import subprocess
 import sys
 import zipfile
 from pathlib import Path
-from typing import List, Optional
+from typing import List, Optional, Sequence
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
@@ -60,18 +69,71 @@ def build_lock():
         yield
 
 
-def build_wheel(python: str) -> Path:
+def build_wheel(python: str, out_dir: Path) -> Path:
+    """``pip wheel`` of this checkout with ``python`` (its own build/<wheel tag> directory)."""
+    tmp = out_dir / "raw"
+    if tmp.exists():
+        shutil.rmtree(tmp)
+    tmp.mkdir(parents=True)
+    with build_lock():
+        subprocess.run([python, "-m", "pip", "wheel", "-q", "--disable-pip-version-check",
+                        "--no-deps", "--no-build-isolation", "-w", str(tmp), str(ROOT)],
+                       check=True)
+    wheels = sorted(tmp.glob("monaca-*.whl"))
+    if len(wheels) != 1:
+        raise SystemExit(f"expected one monaca wheel in {tmp}, found {wheels}")
+    return wheels[0]
+
+
+def auditwheel_command(pythons: Sequence[str]) -> Optional[List[str]]:
+    """How to run auditwheel: a Python that has it installed, else one on PATH."""
+    for py in pythons:
+        r = subprocess.run([py, "-c", "import auditwheel"], capture_output=True)
+        if r.returncode == 0:
+            return [py, "-m", "auditwheel"]
+    exe = shutil.which("auditwheel")
+    return [exe] if exe else None
+
+
+def repair_manylinux(wheel: Path, auditwheel: List[str], out_dir: Path) -> Path:
+    """``auditwheel repair``: the manylinux tag the wheel's symbols allow (the core needs only
+    the C and C++ runtimes, so nothing is grafted in)."""
+    env = dict(os.environ)
+    # patchelf from PyPI installs its binary beside the Python that has it
+    env["PATH"] = os.pathsep.join([str(Path(auditwheel[0]).parent), env.get("PATH", "")])
+    before = set(out_dir.glob("*.whl"))
+    r = subprocess.run(auditwheel + ["repair", "-w", str(out_dir), str(wheel)],
+                       capture_output=True, text=True, env=env)
+    if r.returncode != 0:
+        raise SystemExit(f"auditwheel repair {wheel.name} failed:\n{r.stdout}{r.stderr}")
+    new = sorted(set(out_dir.glob("*.whl")) - before)
+    if len(new) != 1:
+        raise SystemExit(f"auditwheel repair of {wheel.name} made {new}")
+    return new[0]
+
+
+def build_wheels(pythons: Sequence[str], manylinux: bool) -> List[Path]:
     if WHEELS.exists():
         shutil.rmtree(WHEELS)
     WHEELS.mkdir(parents=True)
-    with build_lock():
-        subprocess.run([python, "-m", "pip", "wheel", "-q", "--disable-pip-version-check",
-                        "--no-deps", "--no-build-isolation", "-w", str(WHEELS), str(ROOT)],
-                       check=True)
-    wheels = sorted(WHEELS.glob("monaca-*.whl"))
-    if len(wheels) != 1:
-        raise SystemExit(f"expected one monaca wheel in {WHEELS}, found {wheels}")
-    return wheels[0]
+    audit = auditwheel_command(pythons) if manylinux and sys.platform.startswith("linux") else None
+    if manylinux and sys.platform.startswith("linux") and audit is None:
+        print("build_extension: auditwheel not found (pip install auditwheel patchelf); "
+              "bundling plain linux wheels", file=sys.stderr)
+    out = []
+    for py in pythons:
+        raw = build_wheel(py, WHEELS)
+        if audit is not None:
+            whl = repair_manylinux(raw, audit, WHEELS)
+        else:
+            whl = WHEELS / raw.name
+            shutil.move(str(raw), whl)
+        out.append(whl)
+    shutil.rmtree(WHEELS / "raw", ignore_errors=True)
+    tags = [w.name.split("-")[2] for w in out]
+    if len(set(tags)) != len(tags):
+        raise SystemExit(f"two wheels for the same Python: {[w.name for w in out]}")
+    return out
 
 
 def wheel_platforms(wheel: Path) -> List[str]:
@@ -93,19 +155,21 @@ def wheel_platforms(wheel: Path) -> List[str]:
     return sorted(set(out))
 
 
-def stage(wheel: Optional[Path]) -> Path:
+def stage(wheels: Sequence[Path]) -> Path:
     if STAGE.exists():
         shutil.rmtree(STAGE)
     dst = STAGE / "monaca_blender"
     shutil.copytree(PACKAGE, dst, ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "wheels"))
     manifest = (dst / "blender_manifest.toml").read_text()
-    if wheel is not None:
+    if wheels:
         (dst / "wheels").mkdir()
-        shutil.copy2(wheel, dst / "wheels" / wheel.name)
-        extra = f'wheels = ["./wheels/{wheel.name}"]\n'
-        plats = wheel_platforms(wheel)
+        plats: List[str] = []
+        for w in wheels:
+            shutil.copy2(w, dst / "wheels" / w.name)
+            plats += wheel_platforms(w)
+        extra = "wheels = [\n" + "".join(f'  "./wheels/{w.name}",\n' for w in wheels) + "]\n"
         if plats:
-            extra += "platforms = [" + ", ".join(f'"{p}"' for p in plats) + "]\n"
+            extra += "platforms = [" + ", ".join(f'"{p}"' for p in sorted(set(plats))) + "]\n"
         manifest = manifest.replace("\n[build]", "\n" + extra + "\n[build]", 1)
         (dst / "blender_manifest.toml").write_text(manifest)
     return dst
@@ -154,25 +218,29 @@ def pack(src: Path, out: Path, python: str) -> Path:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     g = ap.add_mutually_exclusive_group()
-    g.add_argument("--wheel", type=Path, help="bundle this monaca wheel instead of building one")
+    g.add_argument("--wheel", type=Path, action="append",
+                   help="bundle this monaca wheel instead of building one (repeatable)")
     g.add_argument("--no-wheel", action="store_true",
                    help="bundle no wheel: the add-on uses a monaca importable by Blender")
     ap.add_argument("--output-dir", type=Path, default=ROOT / "dist")
-    ap.add_argument("--python", default=sys.executable,
-                    help="the Python that builds the wheel (default: this one)")
+    ap.add_argument("--python", action="append",
+                    help="a Python that builds a wheel (repeatable; default: this one)")
+    ap.add_argument("--no-manylinux", action="store_true",
+                    help="keep the plain linux_x86_64 wheels (no auditwheel repair)")
     args = ap.parse_args(argv)
 
     version = manifest_version((PACKAGE / "blender_manifest.toml").read_text())
-    wheel = None
+    wheels: List[Path] = []
     if args.wheel:
-        wheel = args.wheel.resolve()
+        wheels = [w.resolve() for w in args.wheel]
     elif not args.no_wheel:
-        wheel = build_wheel(args.python)
-    src = stage(wheel)
-    out = pack(src, args.output_dir / f"monaca_blender-{version}.zip", args.python)
+        wheels = build_wheels(args.python or [sys.executable], not args.no_manylinux)
+    src = stage(wheels)
+    out = pack(src, args.output_dir / f"monaca_blender-{version}.zip", sys.executable)
     with zipfile.ZipFile(out) as zf:
         names = zf.namelist()
-    print(f"{out}  ({len(names)} files{', wheel ' + wheel.name if wheel else ', no wheel'})")
+    what = ", wheels " + ", ".join(w.name for w in wheels) if wheels else ", no wheel"
+    print(f"{out}  ({len(names)} files{what})")
     return 0
 
 

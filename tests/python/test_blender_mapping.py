@@ -35,6 +35,7 @@ def _load(name: str):
 
 mp = _load("mapping")
 st = _load("settings_table")
+rg = _load("rigs")
 
 A = mp.AXIS_CORE_FROM_BLENDER
 
@@ -401,3 +402,160 @@ def test_rotation_channels_are_continuous_and_batched(mode):
         assert np.abs(np.diff(vals, axis=0)).max() < 0.5
     one = mp.quat_to_rotation_channels(mode, q[:, 1])
     np.testing.assert_allclose(one, vals[:, 1], atol=1e-12)
+
+
+# ---------------------------------------------------------------------------------------
+# Evaluated poses (issue 17): world poses -> core motion -> pose channels
+# ---------------------------------------------------------------------------------------
+
+
+def blender_pose_matrices(rest, basis_rot, basis_loc):
+    """Armature-space pose matrices (F, J, 4, 4), Blender's way (as blender_fk)."""
+    f, j = basis_rot.shape[:2]
+    L = rest.matrix_local
+    Linv = np.linalg.inv(L)
+    basis = np.tile(np.eye(4), (f, j, 1, 1))
+    basis[:, :, :3, :3] = basis_rot
+    loc = basis_loc.copy()
+    loc[:, rest.connected] = 0.0
+    basis[:, :, :3, 3] = loc
+    pose = np.empty((f, j, 4, 4))
+    for b, p in enumerate(rest.parents):
+        pose[:, b] = L[b] @ basis[:, b] if p < 0 else pose[:, p] @ Linv[p] @ L[b] @ basis[:, b]
+    return pose
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_evaluated_pose_to_core_and_back(seed):
+    """A pose read as Blender evaluates it (armature-space matrices, a moving object) gives a
+    core motion whose FK is Blender's world pose; written back through the hierarchy it
+    gives the same world pose (a visual key)."""
+    rng = np.random.default_rng(300 + seed)
+    rest = random_armature(rng, j=12, connected_every=3 if seed % 2 else 0)
+    rot, loc, translated, _ = random_pose(rng, rest, frames=6)
+    pose = blender_pose_matrices(rest, rot, loc)
+    om = np.tile(rest.object_matrix, (6, 1, 1))
+    om[:, :3, 3] += rng.normal(scale=2.0, size=(6, 3))       # object motion counts
+    g, x = mp.world_from_pose_matrices(rest, pose, om)
+    heads = np.einsum("fab,fjb->fja", om[:, :3, :3], pose[:, :, :3, 3]) + om[:, None, :3, 3]
+    np.testing.assert_allclose(x, mp.core_from_blender_points(heads), atol=1e-9 * np.abs(heads).max())
+    arrays = mp.motion_arrays_from_world(rest, g, x, 30.0)
+    assert 0 in arrays.translated_joints
+    x2, g2 = core_fk(arrays.parents, arrays.offsets, arrays.rotations,
+                     arrays.translated_joints, arrays.translations)
+    np.testing.assert_allclose(x2, x, atol=1e-9 * np.abs(x).max())
+    np.testing.assert_allclose(g2, g, atol=1e-9)
+    # untranslated bones keep their rest offset (only the moving ones are translated joints)
+    moved = {b for b in range(rest.num_bones) if (translated[b] and not rest.connected[b])}
+    assert set(arrays.translated_joints) - {0} <= moved
+    # back to pose channels under the object of the first frame, then Blender's FK again
+    rig = mp.FullRig(rest.names, rest.parents, rest.matrix_local, rest.connected)
+    gw, xw = mp.core_world(rest, arrays.joint_names, arrays.rotations, arrays.translated_joints,
+                           arrays.translations, arrays.parents, arrays.offsets)
+    keys = mp.basis_from_world(rig, rest.names, gw, xw, om[0])
+    pose2 = blender_pose_matrices(rest, mp.quat_wxyz_to_matrix(keys.rotation), keys.location)
+    heads2 = np.einsum("ab,fjb->fja", om[0, :3, :3], pose2[:, :, :3, 3]) + om[0, :3, 3]
+    # the object now stands still: its motion is in the root bone
+    np.testing.assert_allclose(mp.core_from_blender_points(heads2), x, atol=1e-8 * np.abs(x).max())
+
+
+def test_evaluated_subset_through_unread_bones():
+    """Reading only some bones (deform bones, the role chains): parents are the nearest read
+    ancestor, and written keys pass through the unread bones at rest."""
+    rng = np.random.default_rng(7)
+    rest = random_armature(rng, j=10)
+    rot, loc, _, _ = random_pose(rng, rest, frames=4)
+    unread = {2, 5, 7}
+    for b in unread:  # an unread bone is at rest (it has no keys in the output)
+        rot[:, b] = np.eye(3)
+        loc[:, b] = 0.0
+    pose = blender_pose_matrices(rest, rot, loc)
+    kept = [b for b in range(rest.num_bones) if b not in unread]
+    parents = rg.nearest_kept_parents(rest.parents, kept)
+    sub = mp.RestSkeleton([rest.names[k] for k in kept], parents, rest.matrix_local[kept],
+                          rest.connected[kept], rest.object_matrix)
+    om = np.tile(rest.object_matrix, (4, 1, 1))
+    g, x = mp.world_from_pose_matrices(sub, pose[:, kept], om)
+    arrays = mp.motion_arrays_from_world(sub, g, x, 24.0)
+    rig = mp.FullRig(rest.names, rest.parents, rest.matrix_local, rest.connected)
+    keys = mp.basis_from_world(rig, sub.names, g, x, rest.object_matrix)
+    np.testing.assert_allclose(mp.quat_wxyz_to_matrix(keys.rotation), rot[:, kept], atol=1e-9)
+    assert len(arrays.joint_names) == len(kept)
+
+
+def test_rig_roles_rigify_mixamo_and_controls():
+    rigify = ["root", "DEF-spine", "DEF-spine.001", "DEF-spine.006", "ORG-spine", "MCH-hand_ik.L",
+              "hand_ik.L", "ORG-hand.L"] + [f"{p}{b}" for p in ("DEF-", "ORG-") for b in (
+              "upper_arm.L", "upper_arm.R", "forearm.L", "forearm.L.001", "forearm.R", "hand.L",
+              "hand.R", "thigh.L", "thigh.R", "shin.L", "shin.R", "foot.L", "foot.R")]
+    roles = rg.rig_roles(rigify, [-1] * len(rigify))
+    assert roles["left_elbow"] == "DEF-forearm.L" and roles["left_wrist"] == "DEF-hand.L"
+    assert roles["head"] == "DEF-spine.006" and roles["hips"] == "DEF-spine"
+    assert all(b.startswith("DEF-") for b in roles.values()) and len(roles) == 14
+    org = [n for n in rigify if not n.startswith("DEF-")] + ["ORG-spine.006"]
+    assert all(b.startswith("ORG-") for b in rg.rig_roles(org, [-1] * len(org)).values())
+    mixamo = [f"mixamorig:{b}" for b in rg.MIXAMO.values()] + ["mixamorig:LeftHandIndex1"]
+    assert rg.rig_roles(mixamo, [-1] * len(mixamo))["left_wrist"] == "mixamorig:LeftHand"
+    # a game rig: controls are never roles, deform bones win
+    names = ["pelvis", "hand_ik.L", "hand.L", "hand.R", "foot.L", "foot_ik.L", "foot.R",
+             "head", "head_ctrl", "hand_pole.R"]
+    parents = [-1, 0, 0, 0, 0, 0, 0, 0, 0, 0]
+    deform = [True, False, True, True, True, False, True, True, False, False]
+    got = rg.rig_roles(names, parents, deform)
+    assert got == {"left_wrist": "hand.L", "right_wrist": "hand.R", "left_ankle": "foot.L",
+                   "right_ankle": "foot.R", "head": "head"}
+    assert rg.is_control("MCH-forearm_fk.L") and rg.is_control("hand_ik.L")
+    assert not rg.is_control("DEF-hand.L")
+    assert rg.name_tokens("mixamorig:LeftForeArm") == ["left", "fore", "arm"]
+
+
+def test_read_bones_deform_and_fast_path():
+    names = ["root", "hips", "spine", "head", "arm.L", "hand.L", "ctrl", "finger.L"]
+    parents = [-1, 0, 1, 2, 2, 4, 0, 5]
+    deform = [False, True, True, True, True, True, False, True]
+    assert rg.read_bones(names, parents, deform) == [1, 2, 3, 4, 5, 7]
+    assert rg.read_bones(names, parents, [True] * 8) == list(range(8))
+    # the fast path: the needed bones and the chains between them, still deform only
+    assert rg.read_bones(names, parents, deform, ["head", "hand.L"]) == [2, 3, 4, 5]
+    assert rg.nearest_kept_parents(parents, [1, 3, 5]) == [-1, 0, 0]
+    with pytest.raises(ValueError, match="nope"):
+        rg.read_bones(names, parents, deform, ["nope"])
+
+
+def test_overrides_follow_their_start_key():
+    ov = [{"start": 57, "koma": 2}, {"start": 200, "count": 3}]
+    out, stale = rg.overrides_by_start(ov, [0, 57, 130, 212, 479])
+    assert out == [{"interval": 1, "koma": 2}] and stale == [200]
+    out, _ = rg.overrides_by_start(ov, [0, 20, 57, 130, 200, 479])
+    assert out == [{"interval": 2, "koma": 2}, {"interval": 4, "count": 3}]
+    # the last key starts no interval
+    assert rg.overrides_by_start([{"start": 479}], [0, 479]) == ([], [479])
+
+
+def test_bvh_frame_rate():
+    assert rg.bvh_frame_rate("MOTION\nFrames: 3\nFrame Time: 0.0083333\n") == 120.0
+    assert rg.bvh_frame_rate("Frame Time:\t0.0333333") == 30.0
+    assert rg.bvh_frame_rate("Frame Time: 0.04") == 25.0
+    assert rg.bvh_frame_rate("Frame Time: 0.007") == pytest.approx(1 / 0.007)
+    assert rg.bvh_frame_rate("Frame Time: 0") is None and rg.bvh_frame_rate("HIERARCHY") is None
+
+
+@pytest.mark.mocap
+def test_rate_guess_on_the_shared_captures(mocap_clips):
+    """Every shared capture looks right at its own rate (no false warning), its rate is
+    guessed within a factor 2, and a 120 fps CMU capture read at 24 fps is flagged."""
+    monaca = pytest.importorskip("monaca")
+    flagged = 0
+    for clip in mocap_clips:
+        m = monaca.read_bvh(str(clip))
+        P = np.asarray(m.world_positions())
+        assert rg.character_height(P) == pytest.approx(float(monaca.character_height(P)), rel=1e-9)
+        g = rg.guess_rate(P)
+        assert 0.5 <= g / m.fps <= 2.0, (clip.name, g, m.fps)
+        assert rg.rate_warning(P, m.fps) == "", clip.name
+        if m.fps == 120.0:
+            w = rg.rate_warning(P, 24.0)
+            assert "24 fps" in w and "Source Rate" in w, clip.name
+            flagged += 1
+    assert flagged >= 4
+    assert rg.guess_rate(np.zeros((5, 3, 3))) is None

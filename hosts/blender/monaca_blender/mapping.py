@@ -556,7 +556,7 @@ def pose_from_motion_arrays(
 # frame (object motion included). In core axes the world rotation (rest -> pose) and the
 # head are
 #
-#     G_j = A · Q · P_j,rot · R_j^T · A^T,      x_j = A · (M · head_j)
+#     G_j = K · P_j,rot · R_j^T · K^T,      x_j = A · (M · head_j),      K = A · Q
 #
 # with Q the rotation of M (uniform scale s). The core motion is then the local rotation
 # ``q_j = G_p^T G_j`` and the local offset ``o_j = G_p^T (x_j - x_p)`` per frame; a joint whose
@@ -582,7 +582,8 @@ def world_from_pose_matrices(rest: RestSkeleton, pose: np.ndarray,
     for k in range(f):
         q, _s, _t = object_similarity(om[k])
         prot = orthonormalize(pose[k, :, :3, :3])  # drop any pose scale (not in the core)
-        g[k] = a @ q @ prot @ r_t @ a.T
+        kq = a @ q
+        g[k] = kq @ prot @ r_t @ kq.T
         heads = pose[k, :, :3, 3] @ om[k, :3, :3].T + om[k, :3, 3]
         x[k] = heads @ a.T
     return g, x
@@ -672,6 +673,7 @@ def basis_from_world(rig: FullRig, read: Sequence[str], world_rotations: np.ndar
     f = g.shape[0]
     a = AXIS_CORE_FROM_BLENDER
     q, s, t = object_similarity(object_matrix)
+    kq = a @ q
     L = np.asarray(rig.matrix_local, dtype=np.float64)
     Linv = np.linalg.inv(L)
     index = {n: i for i, n in enumerate(rig.names)}
@@ -688,7 +690,7 @@ def basis_from_world(rig: FullRig, read: Sequence[str], world_rotations: np.ndar
             P[:, j] = parent_frame                                        # at rest
             continue
         want = np.tile(np.eye(4), (f, 1, 1))
-        want[:, :3, :3] = q.T @ a.T @ g[:, r] @ a @ L[j, :3, :3]          # P_rot
+        want[:, :3, :3] = kq.T @ g[:, r] @ kq @ L[j, :3, :3]              # P_rot
         head_world = x[:, r] @ a                                          # A^T x (row form)
         want[:, :3, 3] = ((head_world - t) / s) @ q                       # M^-1 (Q^T (.-t)/s)
         basis = np.linalg.inv(parent_frame) @ want
