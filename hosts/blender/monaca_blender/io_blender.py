@@ -273,7 +273,11 @@ def evaluated_subset(obj, needed: Sequence[str] = ()) -> mapping.RestSkeleton:
     bones = obj.data.bones
     deform = [bones[n].use_deform for n in rest.names]
     kept = rigs.read_bones(rest.names, rest.parents, deform, needed)
-    parents = rigs.nearest_kept_parents(rest.parents, kept)
+    parents = rigs.nearest_kept_parents(rest.parents, kept, rest.names)
+    order = rigs.parents_first(parents)            # a counterpart parent may come later
+    where = {o: i for i, o in enumerate(order)}
+    kept = [kept[o] for o in order]
+    parents = [where[parents[o]] if parents[o] >= 0 else -1 for o in order]
     return mapping.RestSkeleton([rest.names[k] for k in kept], parents,
                                 rest.matrix_local[kept], rest.connected[kept], rest.object_matrix)
 
@@ -314,7 +318,7 @@ class EvaluatedReader:
         self.saved_anim = None
         if ad is not None:
             cur = ad.action
-            tracks = [t for t in ad.nla_tracks if t.get("monaca_track") and not t.mute]
+            tracks = [t for t in ad.nla_tracks if is_monaca_track(t) and not t.mute]
             if (cur is not None and cur.get(PROP_OUTPUT)) or tracks:
                 self.saved_anim = (cur, getattr(ad, "action_slot", None), tracks)
                 for t in tracks:
@@ -380,12 +384,16 @@ def assign_new_action(id_block, name: str):
     (action, fcurve collection). The block's previous action is left as it was."""
     action = bpy.data.actions.new(name)
     ad = id_block.animation_data or id_block.animation_data_create()
+    # 4.4+: the new slot takes the name of the slot the block had, so that assigning the
+    # source action (or an earlier version) again finds its slot by Blender's own rule
+    prev = getattr(ad, "action_slot", None) if is_slotted() else None
+    slot_name = (getattr(prev, "name_display", "") or prev.identifier[2:]) if prev is not None else ""
     ad.action = action
     if not is_slotted():
         return action, action.fcurves, None
     slot = ad.action_slot
     if slot is None:
-        slot = action.slots.new(id_type=id_block.id_type, name=id_block.name)
+        slot = action.slots.new(id_type=id_block.id_type, name=slot_name or id_block.name)
         ad.action_slot = slot
     return action, ensure_fcurve_collection(action, slot), slot
 
@@ -481,22 +489,28 @@ def output_keys(obj, rest: mapping.RestSkeleton, source: SourcePose, motion,
                                                      list(motion.translated_joints), tr)
     g, x = mapping.core_world(ev.rest, list(motion.joint_names), rot,
                               list(motion.translated_joints), tr, list(motion.parents),
-                              np.asarray(motion.offsets))
+                              np.asarray(motion.skeleton.offsets))
     mw = np.array([list(r) for r in obj.matrix_world])
     return ev.rest, mapping.basis_from_world(ev.rig, ev.rest.names, g, x, mw)
 
 
-def push_to_nla(id_block, action, frame_start: float, tag: str = "monaca_track"):
+NLA_PREFIX = "MoNACA "
+
+
+def is_monaca_track(track) -> bool:
+    return track.name.startswith(NLA_PREFIX)
+
+
+def push_to_nla(id_block, action, frame_start: float):
     """Puts ``action`` on a NLA track of its own (named after it) and mutes the tracks of
     earlier MoNACA versions, so the newest plays; the block then has no active action (the
     NLA shows the version). Earlier tracks and their actions are kept."""
     ad = id_block.animation_data or id_block.animation_data_create()
     for t in ad.nla_tracks:
-        if t.get(tag):
+        if is_monaca_track(t):
             t.mute = True
     track = ad.nla_tracks.new()
-    track.name = action.name
-    track[tag] = 1
+    track.name = NLA_PREFIX + action.name  # (NLA tracks hold no custom properties)
     strip = track.strips.new(action.name, int(round(frame_start)), action)
     slot = getattr(ad, "action_slot", None)
     if slot is not None and hasattr(strip, "action_slot") and strip.action_slot is None:

@@ -363,7 +363,7 @@ def face_directions(monaca, context, src: Source, sj) -> Optional[np.ndarray]:
 def result_key(src: Source, sj) -> str:
     h = hashlib.sha1()
     h.update(json.dumps(sj, sort_keys=True, default=str).encode())
-    h.update(f"{src.obj.name}|{src.action.name}|{src.fps}|{src.frame_start}".encode())
+    h.update(f"{src.obj.name}|{src.name}|{src.fps}|{src.frame_start}".encode())
     h.update(np.ascontiguousarray(src.motion.rotations).tobytes())
     tr = np.ascontiguousarray(src.motion.translations)
     h.update(tr.tobytes())
@@ -700,7 +700,7 @@ def compute(context, monaca, src: Source, *, automatic_keys: bool = False):
     hit = _RESULTS.get(context.scene.name)
     if hit is not None and hit[0] == key:
         return hit[1], sj
-    result = pipeline.convert(monaca, src.motion, sj, source_path=src.action.name)
+    result = pipeline.convert(monaca, src.motion, sj, source_path=src.name)
     _RESULTS[context.scene.name] = (key, result)
     props = context.scene.monaca
     try:

@@ -272,8 +272,8 @@ def role_overrides(props) -> Dict[str, str]:
 
 def reset_state(props, *, keep_rate: bool = True) -> None:
     """Forgets what was made for another character or action: roles, contacts, key poses,
-    overrides, the last schedule, the remembered frame range and (unless ``keep_rate``) the
-    source rate."""
+    overrides, the last schedule and (unless ``keep_rate``: the same source read another
+    way) the source rate and the remembered frame range."""
     props.roles.clear()
     props.contacts.clear()
     props.keyposes.clear()
@@ -284,10 +284,10 @@ def reset_state(props, *, keep_rate: bool = True) -> None:
     props.schedule_json = ""
     props.last_summary = ""
     props.rate_warning = ""
-    props.source_range_set = False
-    if not keep_rate:
+    if not keep_rate:  # another source: its own rate and frame range
         props.source_fps = 0.0
         props.assumed_fps = 0.0
+        props.source_range_set = False
 
 
 def override_values(props) -> List[Dict[str, Any]]:

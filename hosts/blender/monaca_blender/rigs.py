@@ -201,17 +201,47 @@ def read_bones(names: Sequence[str], parents: Sequence[int], deform: Sequence[bo
     return [i for i in range(j) if keep[i]]
 
 
-def nearest_kept_parents(parents: Sequence[int], kept: Sequence[int]) -> List[int]:
+def nearest_kept_parents(parents: Sequence[int], kept: Sequence[int],
+                         names: Optional[Sequence[str]] = None) -> List[int]:
     """Parents of the kept bones among the kept bones (nearest kept ancestor, -1 for none),
-    as positions in ``kept``."""
+    as positions in ``kept``. With ``names``, a non-kept ancestor that has a kept counterpart
+    by Rigify's naming (``ORG-spine.003`` / ``MCH-…`` -> ``DEF-spine.003``) stands for it: a
+    Rigify rig's deform bones hang from ORG and MCH bones, not from each other."""
     pos = {k: i for i, k in enumerate(kept)}
+    by_name = {names[k]: k for k in kept} if names is not None else {}
     out = []
     for k in kept:
         p = parents[k]
-        while p >= 0 and p not in pos:
+        found = -1
+        while p >= 0:
+            if p in pos:
+                found = p
+                break
+            if names is not None:
+                head, sep, tail = names[p].partition("-")
+                c = by_name.get("DEF-" + tail) if sep and head in ("ORG", "MCH") else None
+                if c is not None and c != k:
+                    found = c
+                    break
             p = parents[p]
-        out.append(pos[p] if p >= 0 else -1)
+        out.append(pos[found] if found >= 0 else -1)
     return out
+
+
+def parents_first(parents: Sequence[int]) -> List[int]:
+    """An order of the nodes with every parent before its children (depth first)."""
+    children: Dict[int, List[int]] = {}
+    for i, p in enumerate(parents):
+        children.setdefault(p, []).append(i)
+    order: List[int] = []
+    stack = list(reversed(children.get(-1, [])))
+    while stack:
+        i = stack.pop()
+        order.append(i)
+        stack.extend(reversed(children.get(i, [])))
+    if len(order) != len(parents):
+        raise ValueError("the bones' parents form a cycle")
+    return order
 
 
 # ---------------------------------------------------------------------------------------
@@ -351,6 +381,6 @@ def overrides_by_start(overrides: Sequence[Mapping], keys: Sequence[int]) -> Tup
     return out, stale
 
 
-__all__ = ["rig_roles", "read_bones", "nearest_kept_parents", "is_control", "name_tokens",
+__all__ = ["rig_roles", "read_bones", "nearest_kept_parents", "parents_first", "is_control", "name_tokens",
            "motion_look", "guess_rate", "rate_warning", "bvh_frame_rate", "overrides_by_start",
            "character_height", "COMMON_RATES", "HUMAN_SPEED", "HUMAN_OMEGA", "RATE_FACTOR"]
