@@ -92,14 +92,13 @@ std::vector<int> evenly_spaced(int N, int n) {
 }  // namespace
 
 // Kin-tou-wari (spec §3.5): equal D as far as whole frames allow. Exact by enumeration when
-// the interval has at most kEnumerated placements of n. Otherwise: its criterion, max/min, is
-// not additive and D's landscape has several basins when segments are long, so passes from
+// the interval has at most kEnumerated placements of n. Otherwise its criterion, max/min, is
+// not additive and D's landscape has several basins when segments are long, so: passes from
 // three starts (the chord model on the evenly spaced frames, the curve model on them and on
 // the raw path's quantiles), each recalibrated on its placement until it repeats; the most
-// even placement then
-// polished on the exact D by coordinate descent (D of a capture upsampled from 60 fps is
-// jagged frame to frame, so each in-between scans a mean segment either side). The count is
-// kept; even_ok reports the tolerance.
+// even placement is then polished on the exact D by coordinate descent (D of an upsampled
+// capture is jagged frame to frame, so each in-between scans a mean segment either side).
+// The count is kept; even_ok reports the tolerance.
 Solved solve_even(PlacementSolver& solver, JointCurves& curves, const std::vector<double>& W, const SpacingRule& rule,
                   int n, double even_tolerance) {
     const int N = solver.steps();
