@@ -14,13 +14,16 @@ bash scripts/sanitize.sh
 bash scripts/fuzz.sh 60
 
 # One extension zip for every Blender (issue 17): a cp311 wheel (Blender 4.2-5.0) and a cp313
-# wheel (5.1-5.3, built in the 5.3.1 venv), manylinux-repaired; each Blender run installs it.
+# wheel (5.1-5.3, built in the 5.3.1 venv), manylinux-repaired; each Blender run installs it,
+# and the 4.2 and 5.3 venvs test the same two wheels (MONACA_WHEEL_DIR), built once.
 bash scripts/test_blender53.sh --setup
-.venv/bin/python -m pip install -q --disable-pip-version-check auditwheel patchelf
+.venv/bin/python -m pip install -q --disable-pip-version-check auditwheel patchelf wheel
 .venv/bin/python hosts/blender/build_extension.py --python .venv/bin/python \
   --python .venv-blender53/bin/python --output-dir build/extension
 MONACA_TEST_ZIP="$PWD/build/extension/$(ls build/extension | grep '^monaca_blender-.*\.zip$' | head -1)"
 export MONACA_TEST_ZIP
+MONACA_WHEEL_DIR="$PWD/build/blender-wheels"
+export MONACA_WHEEL_DIR
 
 # The Blender oracle must run, not be skipped, wherever this script runs (CI included).
 MONACA_REQUIRE_BLENDER=1 .venv/bin/python -m pytest "$@"

@@ -11,5 +11,14 @@ fi
 py=$venv/bin/python
 $py -m pip install -q --disable-pip-version-check "bpy==4.2.0" "numpy>=1.26,<2" pytest scipy \
   "scikit-build-core>=0.10" "pybind11>=2.12"
-$py -m pip install -q --disable-pip-version-check --no-build-isolation --config-settings=build-dir=build/blender42 .
+# scripts/test.sh builds the extension's wheels once and passes their folder as
+# MONACA_WHEEL_DIR: this venv then tests the same cp311 wheel the zip ships, not a rebuild.
+wheel=""
+[ -n "${MONACA_WHEEL_DIR:-}" ] && wheel="$(ls "$MONACA_WHEEL_DIR"/monaca-*-cp311-*.whl 2>/dev/null | head -1)"
+if [ -n "$wheel" ]; then
+  $py -m pip uninstall -q -y monaca >/dev/null 2>&1 || true
+  $py -m pip install -q --disable-pip-version-check "$wheel"
+else
+  $py -m pip install -q --disable-pip-version-check --no-build-isolation --config-settings=build-dir=build/blender42 .
+fi
 MONACA_BPY_HARD_EXIT=1 MONACA_REQUIRE_BLENDER=1 $py -m pytest -q -p no:cacheprovider tests/blender/test_addon.py tests/blender/test_addon_install.py tests/blender/test_fk_vs_blender.py "$@"

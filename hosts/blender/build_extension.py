@@ -18,6 +18,10 @@ with the same layout.
 
 Blender picks the wheel for its own Python when it installs the zip: 4.2-5.0 run Python
 3.11, 5.1-5.3 Python 3.13, so one zip with a cp311 and a cp313 wheel serves 4.2 LTS to 5.3.
+Blender 4.2.0 does not match Python tags (its wheel filter has a TODO for it): of two wheels
+of one version it installs the one whose file name sorts last, which is cp313. So every wheel
+but the cp311 one gets the build tag ``0`` (``wheel tags --build 0``), which sorts before
+``cp311``; 5.0 and later filter by Python tag first and are unaffected.
 The zip is marked for the platforms its wheels were built for (here: linux-x64); wheels for
 other platforms are built on those platforms and passed with ``--wheel`` (hosts/blender/
 README.md).
@@ -130,10 +134,37 @@ def build_wheels(pythons: Sequence[str], manylinux: bool) -> List[Path]:
             shutil.move(str(raw), whl)
         out.append(whl)
     shutil.rmtree(WHEELS / "raw", ignore_errors=True)
-    tags = [w.name.split("-")[2] for w in out]
+    tags = [python_tag(w) for w in out]
     if len(set(tags)) != len(tags):
         raise SystemExit(f"two wheels for the same Python: {[w.name for w in out]}")
+    if "cp311" in tags and len(out) > 1:
+        tagger = wheel_tags_command(pythons)
+        out = [w if python_tag(w) == "cp311" else build_tag_zero(w, tagger) for w in out]
     return out
+
+
+def python_tag(wheel: Path) -> str:
+    """``cp311`` of ``monaca-0.1.0[-0]-cp311-cp311-linux_x86_64.whl``."""
+    return wheel.stem.split("-")[-3]
+
+
+def wheel_tags_command(pythons: Sequence[str]) -> List[str]:
+    """How to run the ``wheel`` package's ``tags`` command: a Python that has it."""
+    for py in list(pythons) + [sys.executable]:
+        if subprocess.run([py, "-c", "import wheel"], capture_output=True).returncode == 0:
+            return [py, "-m", "wheel", "tags"]
+    raise SystemExit("build_extension: the 'wheel' package is needed to give the cp313 wheel "
+                     "its build tag for Blender 4.2 (pip install wheel)")
+
+
+def build_tag_zero(wheel: Path, tagger: List[str]) -> Path:
+    """The same wheel with build tag ``0`` (file name, WHEEL and RECORD rewritten)."""
+    r = subprocess.run(tagger + ["--build", "0", "--remove", str(wheel)],
+                       capture_output=True, text=True)
+    tagged = wheel.with_name(r.stdout.strip().splitlines()[-1]) if r.stdout.strip() else None
+    if r.returncode != 0 or tagged is None or not tagged.exists():
+        raise SystemExit(f"wheel tags --build 0 {wheel.name} failed:\n{r.stdout}{r.stderr}")
+    return tagged
 
 
 def wheel_platforms(wheel: Path) -> List[str]:

@@ -103,7 +103,7 @@ def test_extension_zip_installs_and_converts(tmp_path, bpy_module, mocap_dir):
         wheels = [n for n in zf.namelist() if n.endswith(".whl")]
         manifest = zf.read(next(n for n in zf.namelist() if n.endswith("blender_manifest.toml"))).decode()
     if os.environ.get("MONACA_TEST_ZIP"):  # the zip scripts/test.sh builds: both Pythons
-        tags = sorted(w.rsplit("/", 1)[-1].split("-")[2] for w in wheels)
+        tags = sorted(w.rsplit("/", 1)[-1].split("-")[-3] for w in wheels)
         assert tags == ["cp311", "cp313"], wheels
         assert all("manylinux" in w for w in wheels), wheels
         assert 'platforms = ["linux-x64"]' in manifest and 'blender_version_max = "5.4.0"' in manifest
