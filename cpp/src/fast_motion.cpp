@@ -1,6 +1,7 @@
 #include "monaca/fast_motion.hpp"
 
 #include "monaca/error.hpp"
+#include "monaca/speed.hpp"
 
 #include "kernel.hpp"
 #include "placement.hpp"
@@ -17,9 +18,16 @@ void FastMotionSettings::validate() const {
     require_range("fast.obake", obake, 0, 4);
 }
 
+double fast_reference_speed(const std::vector<double>& speed, FrameRange frames) {
+    const int lo = std::max(0, frames.first), hi = std::min(static_cast<int>(speed.size()) - 1, frames.last);
+    if (hi < lo) return 0.0;
+    return percentile(std::vector<double>(speed.begin() + lo, speed.begin() + hi + 1), kFastReferencePercentile);
+}
+
 bool is_fast_interval(const std::vector<double>& speed, FrameRange iv, double height, const FastMotionSettings& s) {
     if (speed.empty()) return false;
-    return is_fast_interval(speed, iv, height, s, *std::max_element(speed.begin(), speed.end()));
+    return is_fast_interval(speed, iv, height, s,
+                            fast_reference_speed(speed, FrameRange{0, static_cast<int>(speed.size()) - 1}));
 }
 
 bool is_fast_interval(const std::vector<double>& speed, FrameRange iv, double height, const FastMotionSettings& s,

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <map>
 #include <numeric>
 #include <set>
 #include <sstream>
@@ -109,8 +110,23 @@ KeyposeResult select_keyposes_from_speed(const std::vector<double>& speed_in, do
         gaussian_lowpass(usable, settings.filter_sigma, fps, settings.filter_edge);
     r.filtered_speed.assign(static_cast<std::size_t>(F), filtered.front());
     std::copy(filtered.begin(), filtered.end(), r.filtered_speed.begin() + lo);
-    const auto mm = std::minmax_element(filtered.begin(), filtered.end());
-    r.speed_range = *mm.second - *mm.first;
+    // The reference of the relative depth is a robust range (issue 16): the range of the
+    // low-passed S after S is clipped at its 99th percentile, so that a few glitch frames
+    // (whose low-passed bump would be the clip's top speed) cannot set it. On the shared
+    // takes it is 0.97–1.0 of the plain range (max − min of the low-passed S), and every
+    // clip keeps its key poses.
+    {
+        std::vector<double> clipped = usable;
+        const double cap = percentile(usable, kSpeedRangePercentile);
+        for (double& v : clipped) v = std::min(v, cap);
+        const std::vector<double> fc = gaussian_lowpass(clipped, settings.filter_sigma, fps, settings.filter_edge);
+        const auto mm = std::minmax_element(fc.begin(), fc.end());
+        r.speed_range = *mm.second - *mm.first;
+        if (!(r.speed_range > 0.0)) {  // S still on 99% of the frames: the plain range
+            const auto pm = std::minmax_element(filtered.begin(), filtered.end());
+            r.speed_range = *pm.second - *pm.first;
+        }
+    }
     const std::vector<double>& fs = r.filtered_speed;
 
     // Fixed keys: sorted, unique, inside the usable frames.
@@ -199,6 +215,56 @@ KeyposeResult select_keyposes_from_speed(const std::vector<double>& speed_in, do
     keys.insert(r.automatic.begin(), r.automatic.end());
     r.keyposes.assign(keys.begin(), keys.end());
     return r;
+}
+
+const char* to_string(KeyKind kind) {
+    switch (kind) {
+        case KeyKind::Valley: return "valley";
+        case KeyKind::Extreme: return "extreme";
+        case KeyKind::Fixed: return "fixed";
+        case KeyKind::Contact: return "contact";
+    }
+    return "?";
+}
+
+KeyKind key_kind_from_string(const std::string& name, const char* parameter) {
+    for (KeyKind k : {KeyKind::Valley, KeyKind::Extreme, KeyKind::Fixed, KeyKind::Contact})
+        if (name == to_string(k)) return k;
+    throw SettingsError(parameter, "unknown key pose kind '" + name + "'; expected valley, extreme, fixed or contact");
+}
+
+MergedKeyposes merge_keyposes(const std::vector<KeySource>& sources, int min_separation,
+                              const std::vector<FrameRange>& takes, const std::vector<FrameRange>& holds) {
+    std::map<int, KeyKind> keys;
+    for (const KeySource& k : sources)
+        if (k.kind == KeyKind::Fixed) keys.emplace(k.frame, KeyKind::Fixed);
+    // Both lists are increasing and disjoint: the one range that can hold a frame is the last
+    // one starting at or before it.
+    auto in = [](const std::vector<FrameRange>& v, int f, bool strict) {
+        auto it = std::upper_bound(v.begin(), v.end(), f, [](int x, const FrameRange& r) { return x < r.first; });
+        if (it == v.begin()) return false;
+        const FrameRange& r = *std::prev(it);
+        return strict ? f > r.first && f < r.last : r.contains(f);
+    };
+    std::vector<FrameRange> hs = holds, ts = takes;
+    std::sort(hs.begin(), hs.end(), [](const FrameRange& a, const FrameRange& b) { return a.first < b.first; });
+    std::sort(ts.begin(), ts.end(), [](const FrameRange& a, const FrameRange& b) { return a.first < b.first; });
+    const int sep = std::max(1, min_separation);
+    for (const KeySource& k : sources) {
+        if (k.kind == KeyKind::Fixed || keys.count(k.frame)) continue;
+        if (!ts.empty() && !in(ts, k.frame, false)) continue;
+        if (in(hs, k.frame, true)) continue;
+        auto it = keys.lower_bound(k.frame);
+        if (it != keys.end() && it->first - k.frame < sep) continue;
+        if (it != keys.begin() && k.frame - std::prev(it)->first < sep) continue;
+        keys.emplace(k.frame, k.kind);
+    }
+    MergedKeyposes out;
+    for (const auto& [f, kind] : keys) {
+        out.keyposes.push_back(f);
+        out.kinds.push_back(kind);
+    }
+    return out;
 }
 
 }  // namespace monaca

@@ -346,10 +346,11 @@ TposeCheck detect_tpose_frame(const std::vector<double>& speed,
     c.spike = speed[1];
     c.reference = percentile(rest, 95.0);
     c.rest_max = *std::max_element(rest.begin(), rest.end());
+    c.rest_p99 = percentile(rest, 99.0);
     c.ratio = c.reference > 0.0 ? c.spike / c.reference
                                 : (c.spike > 0.0 ? std::numeric_limits<double>::infinity() : 0.0);
     if (settings.enabled && c.spike > 0.0 && c.spike > settings.ratio * c.reference &&
-        c.spike > 2.0 * c.rest_max)
+        c.spike > 2.0 * c.rest_p99)
         c.first_usable_frame = 1;
     return c;
 }

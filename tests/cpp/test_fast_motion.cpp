@@ -108,7 +108,7 @@ TEST_CASE("fast rule: a larger omission widens the span; an unreachable share is
     CHECK(d.obake.size() == 1u);
 }
 
-TEST_CASE("is_fast_interval: peak over threshold × the clip's peak and over min_speed × H") {
+TEST_CASE("is_fast_interval: peak over threshold × the clip's reference speed and over min_speed × H") {
     // Speed rises to 10 at frame 50 of 100; H = 2, so 10 units/s is 5 H/s.
     std::vector<double> speed(101);
     for (int f = 0; f <= 100; ++f) speed[f] = 10.0 * std::exp(-0.01 * (f - 50) * (f - 50));
@@ -122,10 +122,10 @@ TEST_CASE("is_fast_interval: peak over threshold × the clip's peak and over min
     CHECK_FALSE(is_fast_interval(speed, FrameRange{90, 101}, 2.0, s)); // outside the clip
 }
 
-TEST_CASE("is_fast_interval with the clip's peak given agrees with the one that finds it") {
+TEST_CASE("is_fast_interval with the clip's reference given agrees with the one that finds it") {
     std::vector<double> speed(500);
     for (int f = 0; f < 500; ++f) speed[f] = 1.0 + std::sin(0.05 * f) * std::sin(0.0031 * f * f);
-    const double peak = *std::max_element(speed.begin(), speed.end());
+    const double peak = fast_reference_speed(speed, FrameRange{0, 499});
     FastMotionSettings s;
     s.min_speed = 0.1;
     int fast = 0;
@@ -136,4 +136,21 @@ TEST_CASE("is_fast_interval with the clip's peak given agrees with the one that 
     }
     CHECK(fast > 0);
     CHECK(fast < 70);
+}
+
+TEST_CASE("fast_reference_speed: the 99th percentile, so that a glitch frame does not set it") {
+    // A burst to 10 over 41 frames in 1000; then one glitch frame of 500.
+    std::vector<double> speed(1000);
+    for (int f = 0; f < 1000; ++f) speed[f] = 1.0 + 9.0 * std::exp(-0.01 * (f - 500) * (f - 500));
+    const double clean = fast_reference_speed(speed, FrameRange{0, 999});
+    CHECK(clean > 8.0);
+    CHECK(clean <= 10.0);
+    FastMotionSettings s;
+    s.min_speed = 0.0;
+    CHECK(is_fast_interval(speed, FrameRange{480, 520}, 1.0, s));
+    speed[100] = 500.0;
+    CHECK(fast_reference_speed(speed, FrameRange{0, 999}) == doctest::Approx(clean).epsilon(0.05));
+    CHECK(is_fast_interval(speed, FrameRange{480, 520}, 1.0, s));  // with the maximum as reference: not fast
+    CHECK(fast_reference_speed(speed, FrameRange{600, 700}) < 1.5);
+    CHECK(fast_reference_speed(speed, FrameRange{5, 4}) == 0.0);
 }

@@ -359,3 +359,18 @@ TEST_CASE("KeyposeSettings::validate names the parameter and its range") {
               "keyposes.filter_sigma: value 3 is outside the allowed range [0, 2]");
     }
 }
+
+TEST_CASE("select_keyposes_from_speed: a glitch frame does not set the depth reference") {
+    // Issue 16: one spike of S (a glitch frame) used to set the speed's range, so that every
+    // valley fell below the relative depth threshold.
+    const int F = 1200;
+    std::vector<double> s = valleys(F, {{200, 30, 0.9}, {500, 30, 0.5}, {800, 30, 0.1}, {1000, 30, 0.02}});
+    KeyposeSettings set;
+    set.tpose.enabled = false;
+    const KeyposeResult clean = select_keyposes_from_speed(s, 120.0, set);
+    CHECK(clean.keyposes == std::vector<int>{0, 200, 500, 800, 1199});
+    s[650] = s[651] = 200.0;  // two frames of a 2 H root glitch at 120 fps, H = 1
+    const KeyposeResult glitch = select_keyposes_from_speed(s, 120.0, set);
+    CHECK(glitch.speed_range == doctest::Approx(clean.speed_range).epsilon(0.01));
+    for (int k : clean.keyposes) CHECK(std::count(glitch.keyposes.begin(), glitch.keyposes.end(), k) == 1);
+}

@@ -34,9 +34,12 @@ struct FastMotionSettings {
     /// Apply the fast-motion techniques to intervals detected as fast.
     bool enabled = true;
     /// Detection (decision; the paper says only "a peak speed above a constant"): an interval
-    /// is fast when its peak 3D speed is at least `threshold` × the clip's peak speed, range
-    /// [0, 1], and at least `min_speed` character heights per second, range [0, 1000]. The
-    /// second condition keeps a walk's quickest step from counting as a fast action.
+    /// is fast when its peak 3D speed is at least `threshold` × the clip's reference speed,
+    /// range [0, 1], and at least `min_speed` character heights per second, range [0, 1000].
+    /// The second condition keeps a walk's quickest step from counting as a fast action. The
+    /// reference is the 99th percentile of S over the clip (or the take), not its maximum
+    /// (issue 16: one glitch frame sets the maximum); on the shared takes it is 0.78–1.0 of
+    /// the maximum and no interval changes its verdict.
     double threshold = 0.75;
     double min_speed = 1.5;
     /// Eq. (3): the omitted segment's share of D must exceed this; range [0, 1).
@@ -46,15 +49,23 @@ struct FastMotionSettings {
     void validate() const;  ///< SettingsError naming "fast.threshold", "fast.omission", …
 };
 
+/// The percentile of S that is a clip's reference speed for the fast test.
+constexpr double kFastReferencePercentile = 99.0;
+
+/// The reference speed of frames [first, last] of `speed`: its kFastReferencePercentile-th
+/// percentile (0 for an empty range). O(n).
+double fast_reference_speed(const std::vector<double>& speed, FrameRange frames);
+
 /// Whether an interval [first, last] of the clip is fast by the settings' rule. `speed` is
-/// the per-frame 3D speed S of the clip in units/s, `height` is H.
+/// the per-frame 3D speed S of the clip in units/s, `height` is H; the reference is
+/// fast_reference_speed over the whole of `speed`.
 bool is_fast_interval(const std::vector<double>& speed, FrameRange interval, double height,
                       const FastMotionSettings& settings);
-/// The same with the clip's peak speed (the maximum of `speed`) given: for testing every
-/// interval of a clip without a pass over the whole clip each time (that pass made the
-/// pipeline's fast test O(frames × intervals): a second at an hour-long capture).
+/// The same with the clip's reference speed given: for testing every interval of a clip
+/// without a pass over the whole clip each time (that pass made the pipeline's fast test
+/// O(frames × intervals): a second at an hour-long capture).
 bool is_fast_interval(const std::vector<double>& speed, FrameRange interval, double height,
-                      const FastMotionSettings& settings, double clip_peak);
+                      const FastMotionSettings& settings, double reference);
 
 struct FastMotionResult {
     std::vector<int> frames;        ///< local frames 0 = L_0 < … < L_m = N of the non-obake drawings

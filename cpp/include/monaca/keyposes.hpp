@@ -14,9 +14,15 @@
 #include "monaca/speed.hpp"
 #include "monaca/types.hpp"
 
+#include <string>
 #include <vector>
 
 namespace monaca {
+
+/// The percentile of S that the robust speed range clips at (KeyposeResult::speed_range).
+/// 99 (decision): a clip of 1000 frames may hold 10 glitch frames before they reach it; on
+/// the shared takes the robust range is 0.97–1.0 of the plain one.
+constexpr double kSpeedRangePercentile = 99.0;
 
 /// Settings of key pose selection. Times are in seconds so the same values work at any fps.
 struct KeyposeSettings {
@@ -45,7 +51,8 @@ struct KeyposeSettings {
     /// returned when the separation leaves fewer candidates. Range [−1, 1000000].
     int count = -1;
     /// For count = −1: the minimum relative strength, i.e. the valley depth divided by the
-    /// range (max − min) of the filtered speed over the usable frames. A valley that goes from
+    /// robust range of the filtered speed over the usable frames (KeyposeResult::speed_range:
+    /// S clipped at its 99th percentile, then low-passed; max − min). A valley that goes from
     /// the clip's top speed down to its lowest has relative strength 1. Range [0, 1].
     /// Default 0.03 (decision, see select_keyposes).
     double depth_threshold = 0.03;
@@ -89,8 +96,10 @@ struct KeyposeResult {
     /// The low-passed S, filtered over the usable frames only (so the T-pose spike does not
     /// bleed into it); frames before the first usable one hold its first value.
     std::vector<double> filtered_speed;
-    /// max − min of filtered_speed over the usable frames (the reference of
-    /// relative_strength).
+    /// The reference of relative_strength, a robust range (issue 16): max − min of the
+    /// low-passed S after S is clipped at its kSpeedRangePercentile-th percentile over the
+    /// usable frames, so that a glitch frame cannot set it (its low-passed bump would be the
+    /// clip's top speed). The plain range of filtered_speed when the clipped one is 0.
     double speed_range = 0.0;
     /// 1 when frame 0 was excluded as a synthetic T-pose, else 0.
     int first_usable_frame = 0;
@@ -108,7 +117,7 @@ struct KeyposeResult {
 /// S = speed_distribution(positions, fps), then select_keyposes_from_speed.
 ///
 /// Automatic count (count = −1, decision): every candidate whose valley depth is at least
-/// 3% of the clip's speed range (max − min of the filtered S), i.e. N is read off the
+/// 3% of the clip's (robust) speed range (speed_range), i.e. N is read off the
 /// valley depths. The clip's range, not the speed around the valley, is the reference so
 /// that the wiggles of a near-still stretch (deep next to their tiny neighbours, shallow
 /// against the clip) stay out while the slow-downs of the motion get in. The value is set
@@ -159,5 +168,41 @@ std::vector<int> local_minima(const std::vector<double>& s, int lo, int hi, doub
 /// (they belong to the plateau the candidate is the centre of, see local_minima).
 double valley_depth(const std::vector<double>& s, int k, int lo, int hi, int window,
                     double tolerance = 0.0);
+
+/// Where a key pose comes from (the schedule's `keyposes_kind`, spec §6).
+enum class KeyKind {
+    Valley,   ///< a valley of the speed distribution (paper §4.1)
+    Extreme,  ///< a limb extreme or a root apex (extremes.hpp)
+    Fixed,    ///< set, not found: the clip's and each take's first and last frames, the
+              ///< user's fixed keys, the ends of a frozen span's hold
+    Contact,  ///< a foot landing (ExtremeSettings::contact_keys)
+};
+const char* to_string(KeyKind kind);
+KeyKind key_kind_from_string(const std::string& name, const char* parameter = "keyposes_kind");
+
+/// One proposed key pose.
+struct KeySource {
+    int frame = 0;
+    KeyKind kind = KeyKind::Valley;
+};
+
+struct MergedKeyposes {
+    std::vector<int> keyposes;   ///< strictly increasing
+    std::vector<KeyKind> kinds;  ///< per key pose
+};
+
+/// The key poses of a clip from their sources (spec §3.1, issue 20): `sources` in priority
+/// order. A Fixed source is always a key; every other one is accepted when it is at least
+/// `min_separation` frames from every key accepted before it, inside a take (`takes`; empty =
+/// anywhere) and not strictly inside a hold (`holds`: [a, b] with keys at a and b and none
+/// between). Two sources on one frame are one key, of the first one's kind. The pipeline's
+/// order (decision): fixed keys, then extremes (most prominent first, relative to their
+/// setting), then contact keys, then the valley keys in their acceptance order — so an
+/// extreme closer than the separation to a valley replaces it: the extreme is the drawing an
+/// animator keys, and the valley a few frames away is a stop the extreme already shows.
+/// O(n log n).
+MergedKeyposes merge_keyposes(const std::vector<KeySource>& sources, int min_separation,
+                              const std::vector<FrameRange>& takes = {},
+                              const std::vector<FrameRange>& holds = {});
 
 }  // namespace monaca

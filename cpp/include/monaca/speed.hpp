@@ -69,6 +69,7 @@ struct TposeCheck {
     double spike = 0.0;          ///< S(1) (S(0) equals it by the d_j(0) := d_j(1) rule)
     double reference = 0.0;      ///< the 95th percentile of S over frames 2..F−1
     double rest_max = 0.0;       ///< the maximum of S over frames 2..F−1
+    double rest_p99 = 0.0;       ///< the 99th percentile of S over frames 2..F−1
     double ratio = 0.0;          ///< spike / reference (infinity when reference is 0)
 };
 
@@ -76,11 +77,13 @@ struct TposeCheck {
 /// frame 0 (spec §3.1; ../shared/mocap/README.md): the jump from the T-pose to the first
 /// captured pose happens within one frame, so S(1) is a spike far above anything the
 /// captured motion reaches. Rule (decision): frame 0 is synthetic when
-///     S(1) > ratio · P95(S[2..F−1])   and   S(1) > 2 · max(S[2..F−1])   and   S(1) > 0,
+///     S(1) > ratio · P95(S[2..F−1])   and   S(1) > 2 · P99(S[2..F−1])   and   S(1) > 0,
 /// with ratio = 10 by default. The 95th percentile rather than the median keeps a clip that
 /// starts from rest and then moves fast from firing; the second condition keeps a genuine
 /// fast start (a clip that begins mid-throw) from firing, since captured motion never
-/// doubles its own peak speed in its first frame. Measured on ../shared/mocap: on the three
+/// doubles its own top speed in its first frame. The 99th percentile, not the maximum
+/// (issue 16): a glitch frame or a spliced take's seam later in the clip sets the maximum
+/// (05_02 written twice into one file kept its T-pose frame 0). Measured on ../shared/mocap: on the three
 /// CMU files with a T-pose (05_02, 05_13, 06_14) S(1) is 23–51× the percentile and 16–35×
 /// the maximum of the rest; on the eight other clips it is at most 1.0× the percentile
 /// (tests/python/test_analysis_mocap.py checks both sides). Clips with fewer than 4 frames are
