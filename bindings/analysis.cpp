@@ -132,6 +132,7 @@ py::dict tpose_dict(const TposeCheck& c) {
     d["spike"] = c.spike;
     d["reference"] = c.reference;
     d["rest_max"] = c.rest_max;
+    d["rest_p99"] = c.rest_p99;
     d["ratio"] = c.ratio;
     return d;
 }

@@ -13,6 +13,7 @@ void bind_roles(py::module_& m);
 void bind_curves(py::module_& m);
 void bind_partition(py::module_& m);
 void bind_analysis(py::module_& m);
+void bind_defects(py::module_& m);
 void bind_view(py::module_& m);
 void bind_schedule(py::module_& m);
 void bind_pipeline(py::module_& m);
@@ -30,6 +31,7 @@ PYBIND11_MODULE(_core, m) {
     bind_curves(m);
     bind_partition(m);
     bind_analysis(m);
+    bind_defects(m);
     bind_view(m);
     bind_schedule(m);
     bind_pipeline(m);

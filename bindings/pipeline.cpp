@@ -55,6 +55,19 @@ py::dict analysis_dict(Analysis& an) {
     d["projected"] = monaca_py::to_numpy(std::move(an.projected), 2);
     d["interval_ends"] = monaca_py::to_numpy(std::move(an.interval_ends), 2);
     d["fast"] = an.fast;
+    py::list kinds;
+    for (KeyKind k : an.keypose_kinds) kinds.append(std::string(to_string(k)));
+    d["keyposes_kind"] = kinds;
+    py::list extremes;
+    for (const Extreme& e : an.extremes) extremes.append(monaca_py::extreme_dict(e));
+    d["extremes"] = extremes;
+    py::list defects;
+    for (const Defect& x : an.defects.defects) defects.append(monaca_py::defect_dict(x));
+    d["defects"] = defects;
+    d["takes"] = monaca_py::ranges(an.defects.takes);
+    d["spikes"] = monaca_py::ranges(an.defects.spikes);
+    d["holds"] = monaca_py::ranges(an.defects.holds);
+    d["held"] = an.held;
     py::list ibs;
     for (const InbetweenResult& r : an.inbetweens) {
         py::dict rd;

@@ -4,6 +4,7 @@
 #include "monaca/error.hpp"
 #include "sha256.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -82,6 +83,33 @@ void Schedule::validate() const {
         const int k = intervals[static_cast<std::size_t>(dr.interval)].koma;
         if (dr.role != DrawingRole::Obake && (dr.out_frame - base) % k != 0)
             fail("drawing " + std::to_string(d) + " is not on its interval's koma grid");
+    }
+    if (!keyposes_kind.empty()) {
+        if (keyposes_kind.size() != keyposes.size()) fail("keyposes_kind must have one entry per key pose");
+        for (std::size_t i = 0; i < keyposes_kind.size(); ++i) {
+            const std::string& k = keyposes_kind[i];
+            if (k != "valley" && k != "extreme" && k != "fixed" && k != "contact")
+                fail("keyposes_kind[" + std::to_string(i) + "] is '" + k + "'; expected valley, extreme, fixed or contact");
+        }
+    }
+    for (std::size_t t = 0; t < takes.size(); ++t) {
+        const FrameRange& r = takes[t];
+        const std::string at = "take " + std::to_string(t);
+        if (r.last < r.first || r.first < 0 || (source.num_frames > 0 && r.last >= source.num_frames))
+            fail(at + " [" + std::to_string(r.first) + ", " + std::to_string(r.last) + "] is not a range of source frames");
+        if (t > 0 && r.first <= takes[t - 1].last) fail(at + " does not begin after the take before it");
+        for (int f : {r.first, r.last})
+            if (!std::binary_search(keyposes.begin(), keyposes.end(), f))
+                fail(at + ": frame " + std::to_string(f) + " (an end of the take) is not a key pose");
+    }
+    for (std::size_t i = 0; i < defects.size(); ++i) {
+        const ScheduleDefect& d = defects[i];
+        const std::string at = "defect " + std::to_string(i);
+        if (d.kind != "spike" && d.kind != "seam" && d.kind != "tpose" && d.kind != "frozen")
+            fail(at + ": kind '" + d.kind + "'; expected spike, seam, tpose or frozen");
+        if (d.action != "repaired" && d.action != "split" && d.action != "excluded" && d.action != "held")
+            fail(at + ": action '" + d.action + "'; expected repaired, split, excluded or held");
+        if (d.frames.last < d.frames.first || d.frames.first < 0) fail(at + ": frames must be [first, last], first <= last");
     }
     const Drawing& last = drawings.back();
     if (last.role != DrawingRole::Key || last.source_frame != keyposes.back() || last.hold != intervals.back().koma)
@@ -193,6 +221,23 @@ Json schedule_to_json(const Schedule& s) {
     j.set("fps_out", s.fps_out);
     j.set("method", s.method);
     j.set("keyposes", Json::array_of(s.keyposes));
+    {
+        Json kinds = Json::array();
+        for (const std::string& k : s.keyposes_kind) kinds.push_back(Json(k));
+        j.set("keyposes_kind", kinds);
+        Json takes = Json::array();
+        for (const FrameRange& t : s.takes) takes.push_back(Json(Json::Array{Json(t.first), Json(t.last)}));
+        j.set("takes", takes);
+        Json defects = Json::array();
+        for (const ScheduleDefect& d : s.defects) {
+            Json o = Json::object();
+            o.set("kind", d.kind);
+            o.set("frames", Json(Json::Array{Json(d.frames.first), Json(d.frames.last)}));
+            o.set("action", d.action);
+            defects.push_back(o);
+        }
+        j.set("defects", defects);
+    }
     Json ivs = Json::array();
     for (const IntervalSchedule& iv : s.intervals) {
         Json o = Json::object();
@@ -258,6 +303,42 @@ Schedule schedule_from_json(const Json& j, const std::string& file) {
     if (!(s.fps_out >= 1 && s.fps_out <= 1000)) r.fail(r.member(j, "fps_out", ""), "fps_out", "must be in [1, 1000]");
     s.method = r.string(j, "method", "");
     s.keyposes = r.ints(j, "keyposes", "");
+    // Additions to version 1 (spec §6): optional for a reader.
+    if (j.find("keyposes_kind")) {
+        const Json::Array& kinds = r.array(j, "keyposes_kind", "");
+        for (const Json& k : kinds) {
+            if (!k.is_string()) r.fail(k, "keyposes_kind", "expected strings");
+            s.keyposes_kind.push_back(k.as_string());
+        }
+    }
+    if (j.find("takes")) {
+        const Json::Array& takes = r.array(j, "takes", "");
+        for (std::size_t i = 0; i < takes.size(); ++i) {
+            const std::string p = "takes[" + std::to_string(i) + "]";
+            if (!takes[i].is_array() || takes[i].as_array().size() != 2) r.fail(takes[i], p, "expected [first, last]");
+            int v[2];
+            for (int e = 0; e < 2; ++e) {
+                const Json& x = takes[i].as_array()[static_cast<std::size_t>(e)];
+                if (!x.is_number() || x.as_number() != std::floor(x.as_number()) || std::abs(x.as_number()) > 2e9)
+                    r.fail(x, p, "expected whole numbers");
+                v[e] = static_cast<int>(x.as_number());
+            }
+            s.takes.push_back(FrameRange{v[0], v[1]});
+        }
+    }
+    if (j.find("defects")) {
+        const Json::Array& defects = r.array(j, "defects", "");
+        for (std::size_t i = 0; i < defects.size(); ++i) {
+            const std::string p = "defects[" + std::to_string(i) + "]";
+            ScheduleDefect d;
+            d.kind = r.string(defects[i], "kind", p);
+            d.action = r.string(defects[i], "action", p);
+            const std::vector<int> v = r.ints(defects[i], "frames", p);
+            if (v.size() != 2) r.fail(r.member(defects[i], "frames", p), p + ".frames", "expected [first, last]");
+            d.frames = FrameRange{v[0], v[1]};
+            s.defects.push_back(d);
+        }
+    }
     const Json::Array& ivs = r.array(j, "intervals", "");
     for (std::size_t i = 0; i < ivs.size(); ++i) {
         const std::string p = "intervals[" + std::to_string(i) + "]";

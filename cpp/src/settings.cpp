@@ -110,11 +110,33 @@ const std::vector<Field>& fields() {
         number("keyposes.min_separation", ACC(keyposes.min_separation), 0, 60,
                "minimum time between two key poses, seconds"),
         number("keyposes.depth_threshold", ACC(keyposes.depth_threshold), 0, 1,
-               "default count: candidates at least this deep, relative to the filtered speed's range"),
+               "default count: candidates at least this deep, relative to the filtered speed's robust range"),
         boolean("keyposes.tpose_guard", ACC(keyposes.tpose.enabled),
                 "detect and exclude a synthetic T-pose first frame"),
         number("keyposes.tpose_ratio", ACC(keyposes.tpose.ratio), 1, 1e6,
                "T-pose guard: frame-1 speed spike relative to the clip's 95th percentile"),
+        boolean("keyposes.extremes", ACC(extremes.enabled),
+                "limb extremes (hand or foot farthest from the hips) and jump apexes join the key poses"),
+        number("keyposes.extreme_prominence", ACC(extremes.prominence), 0.01, 10,
+               "limb extreme: prominence of the hand's or foot's distance from the hips, character heights"),
+        number("keyposes.extreme_separation", ACC(extremes.separation), 0, 10,
+               "limb extremes of one limb at least this far apart, seconds"),
+        number("keyposes.apex_prominence", ACC(extremes.apex_prominence), 0.001, 10,
+               "jump apex: prominence of the hips' height with both feet off the ground, character heights"),
+        boolean("keyposes.contact_keys", ACC(extremes.contact_keys), "foot landings (contact starts) join the key poses"),
+        boolean("defects.spikes", ACC(defects.spikes), "detect glitch frames and repair them by interpolation"),
+        boolean("defects.seams", ACC(defects.seams),
+                "detect seams of spliced takes (a jump, a synthetic T-pose) and convert each take on its own"),
+        boolean("defects.frozen", ACC(defects.frozen), "detect frozen spans (a repeated pose) and hold one drawing over each"),
+        number("defects.jump_mads", ACC(defects.jump_mads), 1, 1e6,
+               "a jump: a joint's displacement this many robust deviations (1.4826 MAD) above its median"),
+        number("defects.jump_speed", ACC(defects.jump_speed), 0.1, 1e6,
+               "a jump: and faster than this, character heights per second"),
+        number("defects.spike_max_duration", ACC(defects.spike_max_duration), 0.005, 2,
+               "longest spike (a jump out and back), seconds"),
+        number("defects.frozen_min_duration", ACC(defects.frozen_min_duration), 0.01, 60, "shortest frozen span, seconds"),
+        number("defects.frozen_tolerance", ACC(defects.frozen_tolerance), 0, 0.01,
+               "frozen: no joint moves more than this per working frame, character heights"),
         number("contacts.speed_threshold", ACC(contacts.speed_threshold), 0, 100,
                "foot contact below this speed, character heights per second"),
         number("contacts.height_tolerance", ACC(contacts.height_tolerance), 0, 10,
@@ -139,7 +161,8 @@ const std::vector<Field>& fields() {
         number("inbetweens.max_adjacent_ratio", ACC(inbetweens.max_adjacent_ratio), 1, 1000,
                "Eq. (2) 'not extreme': largest ratio of adjacent segment distances"),
         boolean("fast.enabled", ACC(fast.enabled), "fast-motion techniques: omission, obake, tame/tsume (§5.3)"),
-        number("fast.threshold", ACC(fast.threshold), 0, 1, "fast interval: peak speed at least this share of the clip's peak"),
+        number("fast.threshold", ACC(fast.threshold), 0, 1,
+               "fast interval: peak speed at least this share of the clip's 99th-percentile speed"),
         number("fast.min_speed", ACC(fast.min_speed), 0, 1000, "fast interval: peak speed at least this, heights per second"),
         number("fast.omission", ACC(fast.omission), 0, 0.999, "Eq. (3): the omitted segment's share of the distance exceeds this"),
         integer("fast.obake", ACC(fast.obake), 0, 4, "obake (ghost) drawings per omitted span"),
@@ -149,6 +172,7 @@ const std::vector<Field>& fields() {
                [](const std::string& n, const char* p) { return hold_placement_from_string(n, p); },
                {"start", "end", "split", "source_time"}, "where spare slots of an interval go"),
         integer("timing.obake_hold", ACC(timing.obake_hold), 0, 4, "frames an obake is shown; 0 = one koma"),
+        integer("timing.extreme_hold", ACC(timing.extreme_hold), 1, 8, "koma slots an extreme key is held at least"),
         boolean("pose_edit.twist_omission", ACC(pose_edit.twist_omission), "remove minute torso twists (§5.4)"),
         number("pose_edit.twist_threshold_deg", ACC(pose_edit.twist_threshold_deg), 0, 180,
                "phi: twist changes below this are minute, degrees"),
@@ -224,6 +248,8 @@ void Settings::validate() const {
         f.set(copy, f.get(*this));
     }
     keyposes.validate();
+    extremes.validate();
+    defects.validate();
     contacts.validate();
     view.validate();
     cuts.validate();

@@ -103,6 +103,8 @@ std::vector<Drawing> lay_out(const std::vector<IntervalTiming>& intervals, doubl
                                     std::to_string(iv.end) + ") needs " + std::to_string(d) + " slots of " +
                                     std::to_string(k) + " frames for its key and drawings but has " + std::to_string(s));
         const int extra = s - d;
+        // Slots the start key keeps beyond its own, whatever the placement (an extreme's hold).
+        const int key_extra = std::clamp(iv.key_slots - 1, 0, extra);
         std::vector<int> first_slot(static_cast<std::size_t>(d));
         int end_copy_slots = 0;
         switch (iv.hold) {
@@ -110,17 +112,17 @@ std::vector<Drawing> lay_out(const std::vector<IntervalTiming>& intervals, doubl
                 for (int j = 0; j < d; ++j) first_slot[static_cast<std::size_t>(j)] = j == 0 ? 0 : j + extra;
                 break;
             case HoldPlacement::End:
-                for (int j = 0; j < d; ++j) first_slot[static_cast<std::size_t>(j)] = j;
-                end_copy_slots = extra;
+                for (int j = 0; j < d; ++j) first_slot[static_cast<std::size_t>(j)] = j == 0 ? 0 : j + key_extra;
+                end_copy_slots = extra - key_extra;
                 break;
             case HoldPlacement::Split: {
-                const int lead = (extra + 1) / 2;
+                const int lead = std::max(key_extra, (extra + 1) / 2);
                 for (int j = 0; j < d; ++j) first_slot[static_cast<std::size_t>(j)] = j == 0 ? 0 : j + lead;
                 end_copy_slots = extra - lead;
                 break;
             }
             case HoldPlacement::SourceTime: {
-                int prev = 0;
+                int prev = key_extra;
                 for (int j = 1; j < d; ++j) {
                     const int src = items[static_cast<std::size_t>(slot_items[static_cast<std::size_t>(j)])].source;
                     const double t = static_cast<double>(src - iv.start) / (iv.end - iv.start) * s;

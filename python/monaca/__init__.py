@@ -27,6 +27,7 @@ from . import _core
 from ._core import Motion, RoleMap, Skeleton
 from .curves import Curve, dtw_distance
 from . import analysis
+from . import defects, extremes
 from .pipeline import ConversionResult, Settings, convert, setting_infos
 from .schedule import Schedule, read_schedule, schedule_id, write_schedule
 from .gltf import read_gltf, write_gltf

@@ -47,13 +47,14 @@ class KeyposeSettings:
             -1 = automatic (every candidate of relative strength >= ``depth_threshold``).
             Range [-1, 1000000], default -1.
         depth_threshold: for ``count = -1``, the minimum valley depth relative to the
-            clip's speed range (max - min of the filtered S). Range [0, 1], default 0.03.
+            clip's robust speed range (max - min of the filtered S after S is clipped at its
+            99th percentile, so that a glitch frame cannot set it). Range [0, 1], default 0.03.
         filter_edge: how the low-pass extends S past the ends: ``"reflect"`` (default) or
             ``"nearest"``.
         tpose_guard: detect and exclude a synthetic T-pose at frame 0 (CMU conversions).
             Default True.
         tpose_ratio: the guard fires when S(1) exceeds this many times the 95th percentile
-            of S over frames 2.. (and twice their maximum). Range [2, 1e6], default 10.
+            of S over frames 2.. (and twice their 99th percentile). Range [2, 1e6], default 10.
     """
 
     filter_sigma: float = _KEYPOSE_DEFAULTS["filter_sigma"]
@@ -109,6 +110,8 @@ class TposeCheck:
         spike: S(1).
         reference: the 95th percentile of S over frames 2..F-1.
         rest_max: the maximum of S over frames 2..F-1.
+        rest_p99: the 99th percentile of S over frames 2..F-1 (the guard's second test:
+            the spike must exceed twice it).
         ratio: spike / reference (inf when the reference is 0).
     """
 
@@ -117,6 +120,7 @@ class TposeCheck:
     reference: float
     rest_max: float
     ratio: float
+    rest_p99: float = 0.0
 
     @property
     def fired(self) -> bool:
@@ -160,7 +164,8 @@ class KeyposeResult:
         candidates: every candidate with its strength and rank.
         speed: S(k) per frame (frames before the first usable one hold its value).
         filtered_speed: the low-passed S, filtered over the usable frames only.
-        speed_range: max - min of the filtered speed (reference of relative strength).
+        speed_range: the robust range of the filtered speed (reference of relative
+            strength): max - min of the low-passed S clipped at its 99th percentile.
         first_usable_frame: 1 when frame 0 was excluded as a synthetic T-pose.
         tpose: the guard's measurement.
         automatic_count: the number of automatic keys returned.

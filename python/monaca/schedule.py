@@ -83,6 +83,19 @@ class Source:
 
 
 @dataclass(frozen=True)
+class ScheduleDefect:
+    """A capture defect the conversion found (spec §6 ``defects``): ``kind`` "spike",
+    "seam", "tpose" or "frozen"; ``frames`` ``(first, last)`` at the working rate (a
+    spike's repaired frames, a seam's two anchors: the last frame of one take and the first
+    of the next, an excluded frame, a frozen span); ``action`` "repaired", "split",
+    "excluded" or "held"."""
+
+    kind: str
+    frames: Tuple[int, int]
+    action: str
+
+
+@dataclass(frozen=True)
 class Schedule:
     source: Source
     fps_out: float
@@ -93,6 +106,11 @@ class Schedule:
     cuts: Tuple[Cut, ...]
     settings: Dict[str, Any] = field(default_factory=dict)
     notices: Tuple[str, ...] = ()
+    #: Per key pose: "valley", "extreme", "fixed" or "contact" (spec §6; empty in older files).
+    keyposes_kind: Tuple[str, ...] = ()
+    #: The takes the clip was converted as, ``(first, last)`` (one for a clip without seams).
+    takes: Tuple[Tuple[int, int], ...] = ()
+    defects: Tuple[ScheduleDefect, ...] = ()
 
     @property
     def num_out_frames(self) -> int:
@@ -137,6 +155,9 @@ class Schedule:
             "fps_out": self.fps_out,
             "method": self.method,
             "keyposes": list(self.keyposes),
+            "keyposes_kind": list(self.keyposes_kind),
+            "takes": [list(t) for t in self.takes],
+            "defects": [{"kind": d.kind, "frames": list(d.frames), "action": d.action} for d in self.defects],
             "intervals": intervals,
             "drawings": [dict(zip(names, (getattr(dr, n) for n in names))) for dr in self.drawings],
             "cuts": [{"out_start": c.out_start, "out_end": c.out_end,
@@ -187,6 +208,9 @@ class Schedule:
             ),
             settings=d.get("settings", {}),
             notices=tuple(d.get("notices", ())),
+            keyposes_kind=tuple(d.get("keyposes_kind", ())),
+            takes=tuple(tuple(t) for t in d.get("takes", ())),
+            defects=tuple(ScheduleDefect(x["kind"], tuple(x["frames"]), x["action"]) for x in d.get("defects", ())),
         )
 
 
@@ -207,5 +231,5 @@ def schedule_id(schedule: Schedule) -> str:
     return _core.schedule_id(schedule.to_json())
 
 
-__all__ = ["Schedule", "Drawing", "Interval", "Cut", "CutCamera", "Source", "read_schedule", "write_schedule",
-           "schedule_id"]
+__all__ = ["Schedule", "Drawing", "Interval", "Cut", "CutCamera", "Source", "ScheduleDefect", "read_schedule",
+           "write_schedule", "schedule_id"]

@@ -151,3 +151,68 @@ TEST_CASE("schedule JSON round-trips and the reader names broken fields") {
     CHECK_THROWS_AS(parse_schedule("[1, 2", "s.json"), ParseError);
     CHECK_THROWS_AS(parse_schedule("", "s.json"), ParseError);
 }
+
+TEST_CASE("key_slots holds an extreme key longer, whatever the hold placement") {
+    // 90 source frames = 18 output frames = 6 slots of 3; 1 key + 2 in-betweens: 3 spare.
+    for (HoldPlacement h : {HoldPlacement::Start, HoldPlacement::End, HoldPlacement::Split, HoldPlacement::SourceTime}) {
+        IntervalTiming iv{0, 90, 3, h, {10, 20}, {}, 0};
+        iv.key_slots = 3;
+        std::vector<Drawing> d = lay_out({iv}, 120, 24);
+        check_tiling(d);
+        CAPTURE(to_string(h));
+        CHECK(d[0].role == DrawingRole::Key);
+        CHECK(d[0].hold >= 9);
+        CHECK_NOTHROW(wrap({iv}, d).validate());
+        // More than the spare slots: the in-betweens keep theirs.
+        iv.key_slots = 8;
+        d = lay_out({iv}, 120, 24);
+        CHECK(d[0].hold == 12);
+        CHECK(d[1].role == DrawingRole::Inbetween);
+        CHECK(d[2].role == DrawingRole::Inbetween);
+    }
+}
+
+TEST_CASE("schedule: key kinds, takes and defects round-trip and are checked") {
+    IntervalTiming a{0, 60, 3, HoldPlacement::Start, {20, 40}, {}, 0};
+    IntervalTiming b{60, 62, 3, HoldPlacement::Start, {}, {}, 0};
+    IntervalTiming c{62, 100, 3, HoldPlacement::Start, {80}, {}, 0};
+    Schedule s = wrap({a, b, c}, lay_out({a, b, c}, 120, 24));
+    s.keyposes_kind = {"fixed", "fixed", "fixed", "fixed"};
+    s.takes = {{0, 60}, {62, 100}};
+    s.defects = {{"seam", {60, 62}, "split"}, {"tpose", {61, 61}, "excluded"}};
+    s.validate();
+    const Schedule back = parse_schedule(format_schedule(s), "s.json");
+    CHECK(back.keyposes_kind == s.keyposes_kind);
+    CHECK(back.takes == s.takes);
+    CHECK(back.defects == s.defects);
+    Schedule bad = s;
+    bad.keyposes_kind[1] = "apex";
+    CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("keyposes_kind[1]"), InputError);
+    bad = s;
+    bad.keyposes_kind.pop_back();
+    CHECK_THROWS_AS(bad.validate(), InputError);
+    bad = s;
+    bad.takes = {{0, 61}, {62, 100}};  // 61 is no key pose
+    CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("take 0"), InputError);
+    bad = s;
+    bad.defects[0].action = "fixed";
+    CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("defect 0"), InputError);
+    // A file without the additions (version 1 as first written) is still read.
+    std::string text = format_schedule(s);
+    for (const char* field : {"keyposes_kind", "takes", "defects"}) {
+        const std::size_t at = text.find(std::string("\"") + field + "\"");
+        REQUIRE(at != std::string::npos);
+        const std::size_t open = text.find('[', at);
+        int depth = 0;
+        std::size_t end = open;
+        for (; end < text.size(); ++end) {
+            if (text[end] == '[') ++depth;
+            if (text[end] == ']' && --depth == 0) break;
+        }
+        text.erase(at, end + 1 - at + 1);  // the field and its comma
+    }
+    const Schedule old = parse_schedule(text, "old.json");
+    CHECK(old.keyposes_kind.empty());
+    CHECK(old.takes.empty());
+    CHECK(old.defects.empty());
+}

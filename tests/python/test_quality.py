@@ -144,8 +144,10 @@ def test_fast_frames_rule():
 def test_every_frame_drawn_gives_zero_reconstruction_error(clip):
     # At a 24 fps working rate, 1-koma timing and as many in-betweens as fit, every source
     # frame is a drawing (even downsampling keeps the count; MoNACA's tsume would place fewer
-    # where every frame breaks its spacing conditions).
-    r = monaca.convert(clip, analysis__fps=24, koma=1, inbetweens=100000, fast=False, method="ds")
+    # where every frame breaks its spacing conditions; an extreme key's longer hold,
+    # timing.extreme_hold, would take the frame after it).
+    r = monaca.convert(clip, analysis__fps=24, koma=1, inbetweens=100000, fast=False, method="ds",
+                       timing__extreme_hold=1)
     sch = r.schedule
     assert sorted(d.source_frame for d in sch.drawings) == list(range(sch.source.num_frames))
     q = Q.quality(r)

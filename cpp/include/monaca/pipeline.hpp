@@ -5,6 +5,8 @@
 
 #include "monaca/contacts.hpp"
 #include "monaca/cuts.hpp"
+#include "monaca/defects.hpp"
+#include "monaca/extremes.hpp"
 #include "monaca/fast_motion.hpp"
 #include "monaca/keyposes.hpp"
 #include "monaca/motion.hpp"
@@ -34,7 +36,20 @@ struct Analysis {
     Positions world;                    ///< its world positions
     double height = 0.0;                ///< H
     RoleMap roles;
+    /// Capture defects (defects.hpp): the takes, spikes (already repaired in `working` and
+    /// `world`), seams, frozen spans. When spikes were repaired the working motion is a
+    /// repaired copy even at the input's rate (working_is_input is then false).
+    DefectReport defects;
+    /// The valley key poses per take, joined: frames in clip numbering; `candidates` and
+    /// `automatic` of every take (ranks count within a take); `speed` and `filtered_speed`
+    /// over the clip (each take's first frame, and frames in no take, hold a neighbour's
+    /// value); `speed_range` the largest of the takes'; `keyposes` the final key poses.
     KeyposeResult keyposes;
+    std::vector<KeyKind> keypose_kinds;  ///< per key pose of keyposes.keyposes
+    std::vector<Extreme> extremes;       ///< limb extremes and root apexes found (`selected`: a key)
+    /// Per interval: drawn as one held key, with no in-betweens (a seam between takes, a
+    /// frozen span).
+    std::vector<bool> held;
     std::vector<FootContacts> contacts; ///< left, right
     CutPlan cut_plan;
     Positions2D projected;              ///< every frame through its cut's camera (units of H)
@@ -60,9 +75,18 @@ struct ConversionResult {
     Analysis analysis;
 };
 
-/// Runs every stage: working rate, T-pose guard, H, roles, key poses, contacts, cameras and
-/// cuts, 2D projection, in-betweens (Algorithm 2 or a baseline), fast motion, koma timing,
-/// torso-twist omission and IK pinning. Throws SettingsError, RoleError or InputError with
+/// Runs every stage: working rate, T-pose guard, H, roles, capture defects (spikes repaired,
+/// the clip split into takes at seams), key poses per take (valleys, extremes, fixed, contact,
+/// merged), contacts, cameras and cuts per take, 2D projection, in-betweens (Algorithm 2 or a
+/// baseline), fast motion, koma timing, torso-twist omission and IK pinning.
+///
+/// Takes (decision, issue 16): one schedule and one output motion for the whole file. Each
+/// take's key poses, cuts and fast-motion reference are its own (as if it were a clip of its
+/// own); between two takes the seam is an interval from the last frame of one to the first
+/// of the next, drawn as its start key held (no in-between, not fast), and the next take
+/// begins a cut. The in-between stage already works per key interval, so nothing in it
+/// changes; concatenating separately converted schedules instead would have to renumber
+/// intervals, cuts and output frames, and a host would receive several motions. Throws SettingsError, RoleError or InputError with
 /// a message naming what was wrong. `source_path` only fills the schedule's source.path.
 /// `threads`: how many threads run the stages whose items are independent — the key
 /// intervals' in-betweens (the costly stage), FK, the pose triangles, the projection and

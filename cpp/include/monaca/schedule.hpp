@@ -65,11 +65,30 @@ struct ScheduleSource {
     int first_frame = 0;      // 1 when a synthetic T-pose frame 0 was excluded
 };
 
+/// A capture defect as the schedule reports it (spec §6 `defects`): kind "spike", "seam",
+/// "tpose" or "frozen"; frames [first, last]; action "repaired", "split", "excluded" or
+/// "held" (defects.hpp).
+struct ScheduleDefect {
+    std::string kind;
+    FrameRange frames;
+    std::string action;
+    bool operator==(const ScheduleDefect& o) const {
+        return kind == o.kind && frames == o.frames && action == o.action;
+    }
+};
+
 struct Schedule {
     ScheduleSource source;
     double fps_out = 24.0;
     std::string method = "monaca";
     std::vector<int> keyposes;             // source frames
+    // Per key pose: "valley", "extreme", "fixed" or "contact" (spec §6 `keyposes_kind`);
+    // empty in files written before it existed.
+    std::vector<std::string> keyposes_kind;
+    // The takes the clip was converted as ([first, last] source frames, increasing); one
+    // take for a clip without seams; empty in older files.
+    std::vector<FrameRange> takes;
+    std::vector<ScheduleDefect> defects;   // in frame order
     std::vector<IntervalSchedule> intervals;
     std::vector<Drawing> drawings;         // sorted by out_frame, tiling the output
     std::vector<Cut> cuts;
@@ -86,7 +105,9 @@ struct Schedule {
     /// Checks the invariants of spec §6 and throws InputError naming the first broken one:
     /// drawings sorted and tiling [0, num_out_frames) exactly; every non-obake drawing on its
     /// interval's koma grid; source frames inside the source; in-betweens increasing inside
-    /// their interval; the last drawing the last key held one koma; cuts tiling the output.
+    /// their interval; the last drawing the last key held one koma; cuts tiling the output;
+    /// one known kind per key pose (when given); takes increasing, disjoint, inside the
+    /// source, each take's ends key poses; defects of known kinds and actions.
     void validate() const;
 };
 

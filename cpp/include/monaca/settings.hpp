@@ -7,6 +7,8 @@
 
 #include "monaca/contacts.hpp"
 #include "monaca/cuts.hpp"
+#include "monaca/defects.hpp"
+#include "monaca/extremes.hpp"
 #include "monaca/fast_motion.hpp"
 #include "monaca/json.hpp"
 #include "monaca/keyposes.hpp"
@@ -48,12 +50,20 @@ struct TimingSettings {
     int koma = 3;            ///< frames per drawing, [1, 4]; 3 as in the paper's study (§7)
     HoldPlacement hold = HoldPlacement::Start;
     int obake_hold = 0;      ///< frames an obake is shown, [0, 4]; 0 = one koma
+    /// Koma slots an extreme key is held at least, [1, 8] (issue 20: anime holds an impact
+    /// frame). Default 2: twice the interval's koma, taken from the interval's spare slots
+    /// first and from its in-betweens only when there are none.
+    int extreme_hold = 2;
 };
 
 struct Settings {
     double working_fps = 120.0;          ///< "analysis.fps": the paper analyses at 120 fps
     Method method = Method::Monaca;
     KeyposeSettings keyposes;
+    /// Limb extremes, root apexes and contact keys ("keyposes.extremes", …; extremes.hpp).
+    ExtremeSettings extremes;
+    /// Capture defects ("defects.*"; defects.hpp).
+    DefectSettings defects;
     std::vector<int> fixed_keyposes;     ///< user keys (working-rate frames), kept
     std::vector<int> keyposes_frames;    ///< a complete set of keys replacing the automatic one
     ContactSettings contacts;

@@ -29,6 +29,10 @@ struct IntervalTiming {
     std::vector<int> inbetweens;   // source frames, increasing, inside (start, end)
     std::vector<int> obake;        // source frames, increasing, inside (start, end)
     int obake_hold = 0;            // frames an obake is shown; 0 = one koma; 1..koma
+    /// The fewest slots the start key is held (1 = no minimum): an extreme key is held
+    /// longer, as anime holds an impact frame (timing.extreme_hold). Slots the drawings need
+    /// come first: the key gets min(key_slots, slots − other drawings).
+    int key_slots = 1;
 };
 
 /// Output frame of each key: round(K · fps_out / fps_in), then snapped so that every

@@ -1,0 +1,203 @@
+// Capture defects and extremes (spec §3.1, issues 16 and 20): dicts in, dicts out; the
+// algorithms are in cpp/src/defects.cpp and extremes.cpp. Settings cross as dicts of the C++
+// field names with the defaults exposed, as in analysis.cpp.
+#include "bindings.hpp"
+
+#include "monaca/defects.hpp"
+#include "monaca/extremes.hpp"
+
+#include <string>
+#include <vector>
+
+namespace py = pybind11;
+using namespace monaca;
+
+namespace monaca_py {
+
+py::dict defect_dict(const Defect& d) {
+    py::dict o;
+    o["kind"] = std::string(to_string(d.kind));
+    o["frames"] = py::make_tuple(d.frames.first, d.frames.last);
+    o["action"] = std::string(to_string(d.action));
+    o["joint"] = d.joint;
+    o["size"] = d.size;
+    return o;
+}
+
+py::dict extreme_dict(const Extreme& e) {
+    py::dict o;
+    o["frame"] = e.frame;
+    o["joint"] = e.joint;
+    o["apex"] = e.apex;
+    o["prominence"] = e.prominence;
+    o["value"] = e.value;
+    o["selected"] = e.selected;
+    return o;
+}
+
+py::list ranges(const std::vector<FrameRange>& v) {
+    py::list out;
+    for (const FrameRange& r : v) out.append(py::make_tuple(r.first, r.last));
+    return out;
+}
+
+py::dict report_dict(const DefectReport& r) {
+    py::dict d;
+    py::list defects;
+    for (const Defect& x : r.defects) defects.append(defect_dict(x));
+    d["defects"] = defects;
+    d["takes"] = ranges(r.takes);
+    d["spikes"] = ranges(r.spikes);
+    d["holds"] = ranges(r.holds);
+    d["jump_thresholds"] = r.jump_thresholds;
+    return d;
+}
+
+}  // namespace monaca_py
+
+namespace {
+
+py::dict copy_of(const py::dict& d) { return py::reinterpret_steal<py::dict>(PyDict_Copy(d.ptr())); }
+
+template <class T>
+void take(py::dict& d, const char* key, T& field, const std::string& prefix) {
+    if (!d.contains(key)) return;
+    try {
+        field = d[key].cast<T>();
+    } catch (const py::cast_error&) {
+        throw SettingsError(prefix + key, "has the wrong type");
+    }
+    PyDict_DelItemString(d.ptr(), key);
+}
+
+void reject_rest(const py::dict& d, const std::string& prefix) {
+    for (auto item : d)
+        throw SettingsError(prefix + py::str(item.first).cast<std::string>(),
+                            "is not a setting of " + prefix.substr(0, prefix.size() - 1));
+}
+
+DefectSettings defect_settings(const py::dict& in) {
+    py::dict d = copy_of(in);
+    DefectSettings s;
+    const std::string p = "defects.";
+    take(d, "spikes", s.spikes, p);
+    take(d, "seams", s.seams, p);
+    take(d, "frozen", s.frozen, p);
+    take(d, "jump_mads", s.jump_mads, p);
+    take(d, "jump_speed", s.jump_speed, p);
+    take(d, "spike_max_duration", s.spike_max_duration, p);
+    take(d, "frozen_min_duration", s.frozen_min_duration, p);
+    take(d, "frozen_tolerance", s.frozen_tolerance, p);
+    reject_rest(d, p);
+    return s;
+}
+
+py::dict defect_defaults() {
+    const DefectSettings s;
+    py::dict d;
+    d["spikes"] = s.spikes;
+    d["seams"] = s.seams;
+    d["frozen"] = s.frozen;
+    d["jump_mads"] = s.jump_mads;
+    d["jump_speed"] = s.jump_speed;
+    d["spike_max_duration"] = s.spike_max_duration;
+    d["frozen_min_duration"] = s.frozen_min_duration;
+    d["frozen_tolerance"] = s.frozen_tolerance;
+    return d;
+}
+
+ExtremeSettings extreme_settings(const py::dict& in) {
+    py::dict d = copy_of(in);
+    ExtremeSettings s;
+    const std::string p = "extremes.";
+    take(d, "enabled", s.enabled, p);
+    take(d, "prominence", s.prominence, p);
+    take(d, "separation", s.separation, p);
+    take(d, "apex_prominence", s.apex_prominence, p);
+    take(d, "contact_keys", s.contact_keys, p);
+    reject_rest(d, p);
+    return s;
+}
+
+py::dict extreme_defaults() {
+    const ExtremeSettings s;
+    py::dict d;
+    d["enabled"] = s.enabled;
+    d["prominence"] = s.prominence;
+    d["separation"] = s.separation;
+    d["apex_prominence"] = s.apex_prominence;
+    d["contact_keys"] = s.contact_keys;
+    return d;
+}
+
+py::list extreme_list(const std::vector<Extreme>& v) {
+    py::list out;
+    for (const Extreme& e : v) out.append(monaca_py::extreme_dict(e));
+    return out;
+}
+
+}  // namespace
+
+void bind_defects(py::module_& m) {
+    m.def("defect_settings_defaults", &defect_defaults);
+    m.def("extreme_settings_defaults", &extreme_defaults);
+    m.def(
+        "detect_defects",
+        [](const Motion& motion, const py::object& world, double height, const py::dict& settings, int first_frame) {
+            const DefectSettings s = defect_settings(settings);
+            const auto arg = monaca_py::frames_joints_arg<Positions>(world, 3, "world");
+            const Positions& p = arg.get();
+            DefectReport r;
+            {
+                py::gil_scoped_release release;
+                r = detect_defects(motion, p, height, s, first_frame);
+            }
+            return monaca_py::report_dict(r);
+        },
+        py::arg("motion"), py::arg("world"), py::arg("height"), py::arg("settings") = py::dict(),
+        py::arg("first_frame") = 0);
+    m.def(
+        "limb_extremes",
+        [](const py::object& world, double fps, double height, const std::vector<int>& limbs, int hips, int first,
+           int last, const py::dict& settings) {
+            const ExtremeSettings s = extreme_settings(settings);
+            const auto arg = monaca_py::frames_joints_arg<Positions>(world, 3, "world");
+            const Positions& p = arg.get();
+            std::vector<Extreme> r;
+            {
+                py::gil_scoped_release release;
+                r = limb_extremes(p, fps, height, limbs, hips, FrameRange{first, last}, s);
+            }
+            return extreme_list(r);
+        },
+        py::arg("world"), py::arg("fps"), py::arg("height"), py::arg("limbs"), py::arg("hips"), py::arg("first"),
+        py::arg("last"), py::arg("settings") = py::dict());
+    m.def(
+        "root_apexes",
+        [](const py::object& world, double fps, double height, int hips, int first, int last,
+           const std::vector<std::vector<std::pair<int, int>>>& contact_spans, const py::dict& settings) {
+            const ExtremeSettings s = extreme_settings(settings);
+            const auto arg = monaca_py::frames_joints_arg<Positions>(world, 3, "world");
+            const Positions& p = arg.get();
+            std::vector<FootContacts> contacts;
+            for (const auto& foot : contact_spans) {
+                FootContacts c;
+                for (const auto& [a, b] : foot) c.spans.push_back(FrameRange{a, b});
+                contacts.push_back(c);
+            }
+            std::vector<Extreme> r;
+            {
+                py::gil_scoped_release release;
+                r = root_apexes(p, fps, height, hips, FrameRange{first, last}, contacts, s);
+            }
+            return extreme_list(r);
+        },
+        py::arg("world"), py::arg("fps"), py::arg("height"), py::arg("hips"), py::arg("first"), py::arg("last"),
+        py::arg("contact_spans") = std::vector<std::vector<std::pair<int, int>>>{}, py::arg("settings") = py::dict());
+    m.def(
+        "peak_prominences",
+        [](const std::vector<double>& x, const std::vector<int>& peaks) {
+            return peak_prominences(x, peaks, 0, static_cast<int>(x.size()) - 1);
+        },
+        py::arg("x"), py::arg("peaks"), "Topographic prominences of peaks of x (as scipy.signal.peak_prominences).");
+}
