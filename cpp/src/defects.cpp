@@ -212,6 +212,20 @@ DefectReport detect_defects(const Motion& motion, const Positions& world, double
         bool returns = true;
         for (int j = 0; j < J && returns; ++j)
             if (glm::length(world.at(b, j) - world.at(a, j)) > allowed) returns = false;
+        // … and the joint that jumped farthest goes out and back: its largest distance from
+        // the chord between its anchors is at least the chord. A glitch leaves the chord
+        // (2 H out, next to nothing between the anchors); a limb passing through at speed,
+        // a throw faster than the jump speed, follows it (the synthetic clip's throw at 3 s
+        // scale peaks at 34 H/s with 0.36 H off a 0.69 H chord).
+        if (returns && ev.joint >= 0 && b - a >= 2) {
+            const Vec3 pa = world.at(a, ev.joint), pb = world.at(b, ev.joint);
+            double excursion = 0.0;
+            for (int f = a + 1; f < b; ++f) {
+                const double t = static_cast<double>(f - a) / (b - a);
+                excursion = std::max(excursion, static_cast<double>(glm::length(world.at(f, ev.joint) - (pa + (pb - pa) * t))));
+            }
+            if (excursion < glm::length(pb - pa)) returns = false;
+        }
         const bool short_enough = b - a - 1 <= gap;
         const bool many = 2 * ev.max_joints >= J;
         if (settings.seams && (tpose_frame >= 0 || (!returns && many))) {

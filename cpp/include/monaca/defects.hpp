@@ -25,7 +25,9 @@
 //     the root or at least half of the joints (a root jump or a pose discontinuity);
 //   * a spike (repaired) when it returns — every joint's anchors are no farther apart than
 //     jump_speed · H over the event's duration, i.e. the pose after it continues the pose
-//     before it — and it lasts at most spike_max_duration;
+//     before it, and the joint that jumped farthest leaves the chord between its anchors
+//     by at least the chord's length (out and back, not a limb passing through at speed) —
+//     and it lasts at most spike_max_duration;
 //   * nothing otherwise (a fast limb that does not come back is motion, not a defect).
 // Transition 1 is left to the frame-0 T-pose guard (speed.hpp), which sees it first.
 //
