@@ -255,8 +255,12 @@ def test_convert_clip(mocap_clip: Path, addon, bpy_module):
     # --- obake flagged, markers ---------------------------------------------------------
     np.testing.assert_array_equal(obake, [1.0 if d.role == "obake" else 0.0 for d in sched.drawings])
     markers = {(m.name, m.frame) for m in scene.timeline_markers}
+    from monaca_blender import markers as mk
+
     keys = [d for d in sched.drawings if d.role == "key"]
-    assert {(f"K{i + 1}", start + d.out_frame) for i, d in enumerate(keys)} <= markers
+    index = {f: i for i, f in enumerate(sched.keyposes)}
+    assert {(mk.key_marker_name(index[d.source_frame], sched.keyposes_kind[index[d.source_frame]]),
+             start + d.out_frame) for d in keys} <= markers
     assert {("obake", start + d.out_frame) for d in sched.drawings if d.role == "obake"} <= markers
 
     # --- the camera: one CONSTANT key per cut, that cut's camera at every frame ---------
@@ -316,18 +320,28 @@ def test_steps(addon, bpy_module, synthetic_bvh):
     assert run(bpy, "detect_contacts") == {"FINISHED"}
     assert len(props.contacts) > 0 and all(c.first <= c.last for c in props.contacts)
 
-    # (C) key poses as the core selects them, markers on the source timeline
+    # (C) key poses as the conversion picks them (valleys and extremes), markers on the
+    # source timeline with each key's kind (K3·x for an extreme)
     assert run(bpy, "extract_keyposes") == {"FINISHED"}
     src = operators.read_source(bpy.context, monaca)
-    expect = analysis.select_keyposes(src.motion).keyposes  # source is at the working rate
+    sched = monaca.convert(src.motion).schedule  # source is at the working rate
+    expect, kinds = list(sched.keyposes), list(sched.keyposes_kind)
+    assert "extreme" in kinds  # the synthetic clip's throw
     assert [k.frame for k in props.keyposes] == [int(f) for f in expect]
+    assert [k.kind for k in props.keyposes] == kinds
     markers = sorted((m.frame, m.name) for m in scene.timeline_markers)
-    assert markers == [(src.frame_start + int(f), f"K{i + 1}") for i, f in enumerate(expect)]
-    # and they are the keys the conversion picks
-    assert list(monaca.convert(src.motion).schedule.keyposes) == [int(f) for f in expect]
+    suffix = {"valley": "", "extreme": "\u00b7x", "fixed": "\u00b7f", "contact": "\u00b7c"}
+    assert markers == [(src.frame_start + int(f), f"K{i + 1}{suffix[k]}") for i, (f, k) in enumerate(zip(expect, kinds))]
+    # the valleys among them are the speed distribution's (paper §4.1)
+    valleys = set(int(f) for f in analysis.select_keyposes(src.motion).keyposes)
+    assert {f for f, k in zip(expect, kinds) if k == "valley"} <= valleys
     speed = bpy.data.objects[io_blender.SPEED_NAME]
-    assert {fc.data_path for fc in fcurves_of(bpy, speed, speed.animation_data.action)} == {
-        '["speed"]', '["speed_filtered"]'}
+    curves = fcurves_of(bpy, speed, speed.animation_data.action)
+    assert {fc.data_path for fc in curves} == {'["speed"]', '["speed_filtered"]'}
+    # the speed graph marks the extremes (Blender's EXTREME keyframe type)
+    for fc in curves:
+        marked = [i for i, kp in enumerate(fc.keyframe_points) if kp.type == "EXTREME"]
+        assert marked == [f for f, k in zip(expect, kinds) if k == "extreme"]
 
     # add / remove a key pose at the current frame
     n = len(props.keyposes)
@@ -335,8 +349,10 @@ def test_steps(addon, bpy_module, synthetic_bvh):
     scene.frame_set(frame)
     assert run(bpy, "keypose_add") == {"FINISHED"}
     assert len(props.keyposes) == n + 1 and (frame - src.frame_start) in [k.frame for k in props.keyposes]
+    assert [k.kind for k in props.keyposes if k.frame == frame - src.frame_start] == ["fixed"]
     assert run(bpy, "keypose_remove") == {"FINISHED"}
     assert [k.frame for k in props.keyposes] == [int(f) for f in expect]
+    assert [k.kind for k in props.keyposes] == kinds
 
     # (D) viewpoint: MoNACA's camera with a key per cut, the pose triangle on the bones
     assert run(bpy, "select_viewpoint") == {"FINISHED"}
@@ -393,6 +409,43 @@ def test_steps(addon, bpy_module, synthetic_bvh):
     assert props.source_action.name == "synthetic"
 
 
+@pytest.fixture
+def glitched_bvh(tmp_path_factory):
+    """The synthetic clip with its root moved by 2 H on frame 150 (a capture glitch)."""
+    import monaca
+
+    path = tmp_path_factory.mktemp("glitch") / "glitched.bvh"
+    m = monaca.synthetic_clip(seconds=3.0)
+    H = monaca.convert(m).schedule.source.height
+    tr = m.translations.copy()
+    tr[150, 0, 0] += 2 * H
+    monaca.write_bvh(monaca.Motion.from_arrays(m.joint_names, m.parents, m.skeleton.offsets, m.fps, m.rotations,
+                                               m.translated_joints, tr, m.skeleton.rotation_orders, m.convention),
+                     str(path))
+    return path
+
+
+def test_detect_defects_marks_the_timeline_only(addon, bpy_module, glitched_bvh):
+    """(C) Detect Capture Defects marks the glitch frame as the conversion finds it; the
+    source action is left as it was (issue 16)."""
+    import monaca
+    from monaca_blender import operators
+
+    bpy = bpy_module
+    arm = prepare(bpy, glitched_bvh, 120.0)
+    scene = bpy.context.scene
+    action = arm.animation_data.action
+    before = action_fingerprint(bpy, arm, action)
+    assert run(bpy, "detect_defects") == {"FINISHED"}
+    src = operators.read_source(bpy.context, monaca)
+    spikes = [d for d in monaca.convert(src.motion).schedule.defects if d.kind == "spike"]
+    assert [d.frames for d in spikes] == [(150, 150)]
+    markers = {(m.name, m.frame) for m in scene.timeline_markers}
+    assert ("spike: repaired", src.frame_start + 150) in markers
+    assert arm.animation_data.action == action
+    assert action_fingerprint(bpy, arm, action) == before
+
+
 def test_convert_picks_keys_afresh_unless_edited(addon, bpy_module, synthetic_bvh):
     """Convert follows the current key pose settings; keys added or removed by hand in (C)
     are kept (and the pose triangle follows the output after Apply)."""
@@ -408,7 +461,9 @@ def test_convert_picks_keys_afresh_unless_edited(addon, bpy_module, synthetic_bv
     props.keyposes_count = 1
     assert run(bpy, "convert") == {"FINISHED"}
     keys = list(last_result(addon, bpy).schedule.keyposes)
-    assert len(keys) == 3 < n_auto  # first, last and the one strongest
+    kinds = list(last_result(addon, bpy).schedule.keyposes_kind)
+    # first, last and the one strongest valley, and the extremes
+    assert len(keys) - kinds.count("extreme") == 3 and len(keys) < n_auto
     assert [k.frame for k in props.keyposes] == keys and not props.keyposes_edited
     # a key added by hand (on the output timeline: the drawing shown at the current frame)
     sched = last_result(addon, bpy).schedule
@@ -418,7 +473,7 @@ def test_convert_picks_keys_afresh_unless_edited(addon, bpy_module, synthetic_bv
     assert props.keyposes_edited and d.source_frame in [k.frame for k in props.keyposes]
     assert run(bpy, "convert") == {"FINISHED"}
     sched = last_result(addon, bpy).schedule
-    assert d.source_frame in sched.keyposes and len(sched.keyposes) == 4
+    assert d.source_frame in sched.keyposes and len(sched.keyposes) == len(keys) + 1
     # the triangle shows, on an output frame, the triangle of the drawing shown there
     tri = bpy.data.objects[io_blender.TRIANGLE_NAME]
     src_tris = list(tri["monaca_source_triangles"])

@@ -17,7 +17,7 @@ from typing import Any, Iterable, List, Optional, Sequence, Tuple
 import bpy
 import numpy as np
 
-from . import mapping
+from . import mapping, markers
 
 #: Custom properties the add-on puts on IDs it writes (so it recognises its own output).
 PROP_OUTPUT = "monaca_output"          # on an action: 1 = written by MoNACA
@@ -594,13 +594,19 @@ def add_markers(scene, items: Sequence[Tuple[str, int]]) -> int:
 
 
 def schedule_markers(schedule, timing: OutputTiming) -> List[Tuple[str, int]]:
-    """Markers for the key poses ("K1", …) and obake drawings ("obake") of a schedule."""
+    """Markers for the key poses ("K1", "K3·x" for an extreme …, :mod:`.markers`) and obake
+    drawings ("obake") of a schedule."""
     items: List[Tuple[str, int]] = []
+    kinds = list(getattr(schedule, "keyposes_kind", ()) or ())
+    index = {int(f): i for i, f in enumerate(schedule.keyposes)}
     k = 0
     for d in schedule.drawings:
         if d.role == "key":
             k += 1
-            items.append((f"K{k}", int(round(timing.scene_frames([d.out_frame])[0]))))
+            i = index.get(int(d.source_frame))
+            name = (markers.key_marker_name(i, kinds[i] if len(kinds) == len(index) else None)
+                    if i is not None else f"K{k}")
+            items.append((name, int(round(timing.scene_frames([d.out_frame])[0]))))
         elif d.role == "obake":
             items.append(("obake", int(round(timing.scene_frames([d.out_frame])[0]))))
     return items
@@ -719,9 +725,12 @@ def write_cut_cameras(scene, cuts: Sequence[Tuple[float, Any]], height: float,
     return cams
 
 
-def write_speed_graph(scene, frames: np.ndarray, speed: np.ndarray, filtered: np.ndarray):
+def write_speed_graph(scene, frames: np.ndarray, speed: np.ndarray, filtered: np.ndarray,
+                      extremes: Sequence[int] = ()):
     """The speed distribution as two F-Curves (``["speed"]``, ``["speed_filtered"]``) on a
-    helper empty, so the Graph Editor shows it on the timeline (paper §6 (C))."""
+    helper empty, so the Graph Editor shows it on the timeline (paper §6 (C)). The points at
+    ``extremes`` (indices into ``frames``: the extreme key poses, issue 20) get Blender's
+    ``EXTREME`` keyframe type on both curves, which the Graph Editor draws as extremes."""
     obj = bpy.data.objects.get(SPEED_NAME)
     if obj is None:
         obj = bpy.data.objects.new(SPEED_NAME, None)
@@ -743,6 +752,9 @@ def write_speed_graph(scene, frames: np.ndarray, speed: np.ndarray, filtered: np
         fc.keyframe_points.add(len(ch.frames))
         fc.keyframe_points.foreach_set("co", mapping.interleave_co(ch.frames, ch.values))
         fc.keyframe_points.foreach_set("interpolation", np.full(len(ch.frames), linear, np.int32))
+        for i in extremes:
+            if 0 <= int(i) < len(ch.frames):
+                fc.keyframe_points[int(i)].type = "EXTREME"
         fc.update()
     return obj
 

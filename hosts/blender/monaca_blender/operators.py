@@ -17,13 +17,13 @@ import json
 import threading
 import traceback
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import bpy
 import numpy as np
 from bpy.props import BoolProperty, FloatProperty, StringProperty
 
-from . import io_blender, mapping, pipeline, rigs
+from . import io_blender, mapping, markers, pipeline, rigs
 from . import properties as props_mod
 from . import settings_table as st
 
@@ -529,24 +529,38 @@ class MONACA_OT_detect_contacts(_MonacaOperator, bpy.types.Operator):
 # ---------------------------------------------------------------------------------------
 
 
-def keypose_markers(context, src: Source, frames: List[int], wfps: float) -> None:
+def keypose_markers(context, src: Source, frames: List[int], wfps: float, kinds: Optional[List[str]] = None,
+                    defects: Sequence = ()) -> None:
+    """Key pose markers ``K1``, ``K3·x`` … (the kind after the dot, :mod:`.markers`) and a
+    marker per capture defect; nothing in the source action changes."""
     scene = context.scene
     io_blender.clear_markers(scene)
     sf = src.working_to_scene(frames, wfps)
-    io_blender.add_markers(scene, [(f"K{i + 1}", int(round(f))) for i, f in enumerate(sf)])
+    items = markers.key_markers(sf, kinds)
+    items += markers.defect_markers(defects, lambda fs: src.working_to_scene(fs, wfps))
+    io_blender.add_markers(scene, items)
 
 
-def store_keyposes(props, frames, wfps: float, *, edited: bool = False) -> None:
+def store_keyposes(props, frames, wfps: float, *, edited: bool = False, kinds: Optional[Sequence[str]] = None) -> None:
     props.keyposes_edited = edited
     props.keyposes.clear()
-    for f in frames:
-        props.keyposes.add().frame = int(f)
+    ks = list(kinds) if kinds is not None and len(kinds) == len(frames) else [""] * len(frames)
+    for f, k in zip(frames, ks):
+        item = props.keyposes.add()
+        item.frame = int(f)
+        item.kind = str(k)
     props.keyposes_fps = wfps
 
 
+def stored_kinds(props) -> Dict[int, str]:
+    """Working frame -> kind of the stored key poses (empty kinds left out)."""
+    return {int(f.frame): f.kind for f in props.keyposes if f.kind}
+
+
 class MONACA_OT_extract_keyposes(_MonacaOperator, bpy.types.Operator):
-    """Extract key poses from the speed distribution (paper §4.1): filter strength and count
-    from the panel; markers on the timeline, the speed in the Graph Editor"""
+    """Extract key poses from the speed distribution (paper §4.1) and the limbs' extremes:
+    filter strength and count from the panel; markers on the timeline (with each key's kind
+    and the capture defects), the speed in the Graph Editor with the extremes marked"""
 
     bl_idname = "monaca.extract_keyposes"
     bl_label = "Extract Key Poses"
@@ -560,14 +574,38 @@ class MONACA_OT_extract_keyposes(_MonacaOperator, bpy.types.Operator):
             step = pipeline.keyposes(monaca, src.motion, sj)
             progress.step(2)
             props = context.scene.monaca
-            store_keyposes(props, step.frames, step.fps)
-            keypose_markers(context, src, step.frames, step.fps)
+            store_keyposes(props, step.frames, step.fps, kinds=step.kinds)
+            keypose_markers(context, src, step.frames, step.fps, step.kinds or None, step.defects)
             n = len(step.speed)
             io_blender.write_speed_graph(context.scene, src.working_to_scene(np.arange(n), step.fps),
-                                         np.asarray(step.speed), np.asarray(step.filtered))
+                                         np.asarray(step.speed), np.asarray(step.filtered),
+                                         extremes=markers.extreme_points(step.frames, step.kinds, n))
             progress.step(3)
         notice = f"; {step.notice}" if step.notice else ""
-        return f"{len(step.frames)} key poses{notice}"
+        extremes = sum(k == "extreme" for k in step.kinds)
+        ex = f" ({extremes} extremes)" if extremes else ""
+        return f"{len(step.frames)} key poses{ex}{notice}"
+
+
+class MONACA_OT_detect_defects(_MonacaOperator, bpy.types.Operator):
+    """Detect capture defects (glitch frames, seams of spliced takes, synthetic T-pose frames,
+    frozen spans) as the conversion does, and mark them on the timeline; the source action
+    is not changed (the conversion repairs or splits on its own copy)"""
+
+    bl_idname = "monaca.detect_defects"
+    bl_label = "Detect Capture Defects"
+
+    def run(self, context):
+        monaca = package()
+        src = read_source(context, monaca)
+        sj = settings_json(context, src)
+        step = pipeline.keyposes(monaca, src.motion, sj)
+        keypose_markers(context, src, step.frames, step.fps, step.kinds or None, step.defects)
+        if not step.defects:
+            return "no capture defects found"
+        kinds = sorted({d["kind"] for d in step.defects})
+        return (f"{len(step.defects)} capture defect(s) marked ({', '.join(kinds)}); "
+                f"{len(step.takes)} take(s)")
 
 
 def current_working_frame(context, src: Source, wfps: float) -> int:
@@ -609,9 +647,12 @@ class MONACA_OT_keypose_add(_MonacaOperator, bpy.types.Operator):
         if not 0 <= w <= last:
             raise mapping.MappingError(f"frame {context.scene.frame_current} is outside the "
                                        f"source action")
+        kinds = stored_kinds(props)
+        kinds[w] = "fixed"  # a key the user set
         frames = sorted(set(frames) | {w, 0, last})
-        store_keyposes(props, frames, wfps, edited=True)
-        keypose_markers(context, src, frames, wfps)
+        ks = [kinds.get(f, "fixed") for f in frames]
+        store_keyposes(props, frames, wfps, edited=True, kinds=ks)
+        keypose_markers(context, src, frames, wfps, ks)
         return f"key pose at working frame {w}; {len(frames)} key poses"
 
 
@@ -639,9 +680,12 @@ class MONACA_OT_keypose_remove(_MonacaOperator, bpy.types.Operator):
         else:
             w = current_working_frame(context, src, wfps)
             i = int(np.argmin([abs(f - w) for f in frames]))
+        kinds = [f.kind for f in props.keyposes]
         removed = frames.pop(i)
-        store_keyposes(props, frames, wfps, edited=True)
-        keypose_markers(context, src, frames, wfps)
+        kinds.pop(i)
+        ks = kinds if all(kinds) else None
+        store_keyposes(props, frames, wfps, edited=True, kinds=ks)
+        keypose_markers(context, src, frames, wfps, ks)
         return f"removed the key pose at working frame {removed}"
 
 
@@ -962,12 +1006,20 @@ class ConversionTask:
 def mark_inbetweens(context, src: Source, sched) -> None:
     io_blender.clear_markers(context.scene)
     letters = {"key": "K", "inbetween": "i", "obake": "obake"}
-    items, k = [], 0
+    kinds = list(getattr(sched, "keyposes_kind", ()) or ())
+    index = {int(f): i for i, f in enumerate(sched.keyposes)}
+    items = []
     for d in sched.drawings:
         sf = src.working_to_scene([d.source_frame], float(sched.source.fps))[0]
-        if d.role == "key":
-            k += 1
-        items.append((f"K{k}" if d.role == "key" else letters.get(d.role, "i"), int(round(sf))))
+        if d.role == "key" and d.source_frame in index:
+            i = index[d.source_frame]
+            name = markers.key_marker_name(i, kinds[i] if len(kinds) == len(index) else None)
+        else:
+            name = letters.get(d.role, "i")
+        items.append((name, int(round(sf))))
+    fps = float(sched.source.fps)
+    items += markers.defect_markers(getattr(sched, "defects", ()) or (),
+                                    lambda fs: src.working_to_scene(fs, fps))
     io_blender.add_markers(context.scene, sorted(set(items), key=lambda t: t[1]))
 
 
@@ -1194,6 +1246,7 @@ def _menu_import(self, _context):
 
 
 CLASSES = (
+    MONACA_OT_detect_defects,
     MONACA_OT_detect_roles,
     MONACA_OT_detect_contacts,
     MONACA_OT_extract_keyposes,

@@ -4,6 +4,7 @@
 import bpy
 from bpy.types import Panel, UIList
 
+from . import markers
 from . import properties as props_mod
 from . import settings_table as st
 
@@ -24,7 +25,7 @@ class MONACA_UL_frames(UIList):
         if props.source_action is not None:
             start = int(props.source_action.frame_range[0])
         scene_frame = start + item.frame * src_fps / k
-        layout.label(text=f"K{index + 1}")
+        layout.label(text=markers.key_marker_name(index, item.kind or None))
         layout.label(text=f"frame {scene_frame:.0f}  (working {item.frame})")
 
 
@@ -154,9 +155,10 @@ class MONACA_PT_keyposes(_StepPanel, Panel):
         layout = self.layout
         props = context.scene.monaca
         for name in ("keyposes.filter_sigma", "keyposes.count", "keyposes.depth_threshold",
-                     "keyposes.min_separation", "keyposes.tpose_guard"):
+                     "keyposes.min_separation", "keyposes.tpose_guard", "keyposes.extremes"):
             _setting(layout, props, name)
         layout.operator("monaca.extract_keyposes", icon="KEYFRAME_HLT")
+        layout.operator("monaca.detect_defects", icon="ERROR")
         row = layout.row()
         row.template_list("MONACA_UL_frames", "", props, "keyposes", props, "keyposes_index", rows=4)
         col = row.column(align=True)
@@ -239,7 +241,7 @@ SHOWN = {
     "analysis.fps", "method",
     "contacts.speed_threshold", "contacts.height_tolerance", "contacts.min_duration",
     "keyposes.filter_sigma", "keyposes.count", "keyposes.depth_threshold",
-    "keyposes.min_separation", "keyposes.tpose_guard",
+    "keyposes.min_separation", "keyposes.tpose_guard", "keyposes.extremes",
     "cuts.enabled", "cuts.min_angle_deg", "cuts.min_duration", "view.fov_deg",
     "view.orthographic", "view.margin",
     "inbetweens.count", "inbetweens.dtw_threshold", "timing.koma", "timing.hold",

@@ -11,11 +11,12 @@ frames.
 
 from __future__ import annotations
 
+import copy
 import importlib
 import inspect
 import os
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 from . import settings_table as st
@@ -122,13 +123,41 @@ class KeyposeStep:
     filtered: List[float]
     fps: float
     notice: str = ""
+    kinds: List[str] = field(default_factory=list)       # per key: valley, extreme, fixed, contact
+    defects: List[Dict[str, Any]] = field(default_factory=list)  # kind, frames (working), action
+    takes: List[Tuple[int, int]] = field(default_factory=list)
+
+
+#: The conversion's settings that the key poses do not depend on, set so the key-pose step
+#: does no in-between, fast-motion or pose-editing work.
+_ANALYSIS_ONLY = {"inbetweens": {"count": 0}, "fast": {"enabled": False},
+                  "pose_edit": {"twist_omission": False, "hand_pinning": False, "foot_pinning": False}}
 
 
 def keyposes(monaca, motion, settings_json: Mapping[str, Any],
              fixed: Sequence[int] = ()) -> KeyposeStep:
-    """§3.1: key poses of the motion at the working rate (the user's ``fixed`` keys kept)."""
+    """§3.1: key poses of the motion at the working rate (the user's ``fixed`` keys kept),
+    as the conversion finds them: per take after the capture defects are repaired or split
+    (issue 16), with the extremes among them (issue 20) and each key's kind. A package
+    without key kinds gets the speed valleys of ``monaca.analysis.select_keyposes``."""
     from monaca import analysis  # noqa: PLC0415
 
+    if getattr(monaca, "defects", None) is not None and getattr(monaca, "convert", None) is not None:
+        sj = copy.deepcopy(dict(settings_json))
+        kp = dict(sj.get("keyposes", {}) or {})
+        kp["fixed"] = [int(f) for f in fixed]
+        kp["frames"] = []
+        sj["keyposes"] = kp
+        for group, values in _ANALYSIS_ONLY.items():
+            sj[group] = {**dict(sj.get(group, {}) or {}), **values}
+        r = convert(monaca, motion, sj)
+        a, s = r.analysis, r.schedule
+        notice = "; ".join(n for n in s.notices if "T-pose" in n or "capture defects" in n)
+        return KeyposeStep([int(f) for f in s.keyposes], [float(v) for v in a["speed"]],
+                           [float(v) for v in a["filtered_speed"]], float(s.source.fps), notice,
+                           [str(k) for k in s.keyposes_kind],
+                           [{"kind": d.kind, "frames": tuple(d.frames), "action": d.action} for d in s.defects],
+                           [tuple(t) for t in s.takes])
     work = working_motion(motion, settings_json)
     kp = dict(st.get_path(settings_json, "keyposes", {}) or {})
     for k in ("fixed", "frames"):

@@ -111,6 +111,8 @@ class MonacaRole(PropertyGroup):
 
 class MonacaFrame(PropertyGroup):
     frame: IntProperty(name="Frame", description="working-rate frame (analysis.fps)", min=0)
+    kind: StringProperty(name="Kind", description="where the key pose comes from: valley, extreme, "
+                                                  "fixed or contact (empty: not known)")
 
 
 class MonacaContact(PropertyGroup):
