@@ -56,6 +56,9 @@ SIDE_COLOURS: Tuple[Tuple[int, int, int], ...] = ((40, 40, 48), (32, 96, 200), (
 GHOST_COLOUR: Tuple[int, int, int] = (120, 90, 200)
 #: Colour that frames key poses.
 KEY_COLOUR: Tuple[int, int, int] = (230, 150, 0)
+#: Extreme keys (issue 20) in the contact sheet and the speed graph.
+EXTREME_COLOUR_RGB: Tuple[int, int, int] = (200, 0, 120)
+EXTREME_COLOUR = "#c80078"
 
 #: The main joints of Figure 2 (the pose-triangle joints of spec §3.2).
 MAIN_ROLES: Tuple[str, ...] = (
@@ -295,7 +298,8 @@ def speed_graph(result, path: PathLike, *, size: Tuple[int, int] = (1200, 520), 
                 dpi: float = 100.0) -> Dict[str, Any]:
     """The speed distribution with candidates, strengths, key poses and foot contacts.
 
-    Returns ``{"size", "keyposes", "candidates", "selected", "contacts"}``.
+    Returns ``{"size", "keyposes", "candidates", "selected", "extremes" (the extreme keys'
+    frames), "contacts"}``.
     """
     plt = _pyplot()
     from matplotlib.patches import Patch
@@ -313,6 +317,8 @@ def speed_graph(result, path: PathLike, *, size: Tuple[int, int] = (1200, 520), 
     cands = a["candidates"]
     keys = list(a["keyposes"])
     fixed = set(a.get("fixed_keyposes", []))
+    kinds = list(a.get("keyposes_kind", [])) or ["valley"] * len(keys)
+    extreme_keys = [k for k, kind in zip(keys, kinds) if kind == "extreme"]
     first_usable = int(a.get("first_usable_frame", 0))
 
     fig = plt.figure(figsize=(w / dpi, h / dpi), dpi=dpi)
@@ -346,10 +352,16 @@ def speed_graph(result, path: PathLike, *, size: Tuple[int, int] = (1200, 520), 
         (sel_y if c["selected"] else off_y).append(y)
     ax.scatter(off_x, off_y, s=22, facecolor="white", edgecolor="0.45", lw=1.0, zorder=3)
     ax.scatter(sel_x, sel_y, s=30, color="#2ca02c", edgecolor="black", lw=0.6, zorder=3)
-    ax.scatter(keys, filt[keys], s=46, marker="D", color="#d62728", edgecolor="black", lw=0.6, zorder=4)
-    for i, k in enumerate(keys):
-        ax.annotate(f"K{i}", (k, top), xytext=(0, -2), textcoords="offset points", ha="center",
-                    va="top", fontsize=7, color="#d62728")
+    others = [k for k in keys if k not in set(extreme_keys)]
+    ax.scatter(others, filt[others], s=46, marker="D", color="#d62728", edgecolor="black", lw=0.6, zorder=4)
+    # Extreme keys (issue 20): a limb at full extension or a jump's top, usually inside a
+    # speed hump rather than in a valley; a star, and "·x" after the key's name.
+    ax.scatter(extreme_keys, filt[extreme_keys], s=150, marker="*", color=EXTREME_COLOUR, edgecolor="black",
+               lw=0.6, zorder=4.5)
+    for i, (k, kind) in enumerate(zip(keys, kinds)):
+        ax.annotate(f"K{i}" + ("\u00b7x" if kind == "extreme" else ""), (k, top), xytext=(0, -2),
+                    textcoords="offset points", ha="center", va="top", fontsize=7,
+                    color=EXTREME_COLOUR if kind == "extreme" else "#d62728")
     ax.set_ylim(0, top)
     ax.set_xlim(-0.005 * n, 1.01 * (n - 1))
     ax.set_ylabel("speed S  [H / s]")
@@ -366,6 +378,7 @@ def speed_graph(result, path: PathLike, *, size: Tuple[int, int] = (1200, 520), 
         Line2D([], [], marker="o", ls="", color="#2ca02c", mec="black", label="selected candidate"),
         Line2D([], [], color="#2ca02c", lw=2.4, label="strength (valley depth)"),
         Line2D([], [], marker="D", color="#d62728", ls="--", mec="black", label="key pose"),
+        Line2D([], [], marker="*", color=EXTREME_COLOUR, ls="", mec="black", ms=11, label="extreme key (·x)"),
         Patch(color="#ffe2b8", label="fast interval"),
         Patch(color="#ffc680", label="omitted span"),
     ]
@@ -393,7 +406,7 @@ def speed_graph(result, path: PathLike, *, size: Tuple[int, int] = (1200, 520), 
                  f"{len(keys)} key poses ({n_sel} automatic)", fontsize=11, y=0.985)
     size_px = _save(fig, path, dpi)
     return {"size": size_px, "keyposes": keys, "candidates": len(cands), "selected": n_sel,
-            "contacts": [list(map(tuple, c)) for c in contacts]}
+            "extremes": extreme_keys, "contacts": [list(map(tuple, c)) for c in contacts]}
 
 
 # --- Figure 2 -----------------------------------------------------------------------------
@@ -727,6 +740,10 @@ def contact_sheet(results, path: PathLike, *, columns: int = 20, cell: Tuple[int
     cells_meta: List[List[Tuple[int, int, int, str]]] = []
     lw_bone = max(0.8, px_per_h * 0.026 * 72 / dpi)
     counters: List[Dict[int, int]] = [dict() for _ in prepared]
+    extremes_of = [{int(k) for k, kind in zip(res.schedule.keyposes, res.schedule.keyposes_kind) if kind == "extreme"}
+                   for _, res in rows]
+    extremes_of = [{int(k) for k, kind in zip(res.schedule.keyposes, res.schedule.keyposes_kind) if kind == "extreme"}
+                   for _, res in rows]
     for r, (label, items) in enumerate(prepared):
         meta = []
         for d, p, ghosts in items:
@@ -764,15 +781,19 @@ def contact_sheet(results, path: PathLike, *, columns: int = 20, cell: Tuple[int
             segs.append([(x0 + 0.08 * cw, oy), (x0 + 0.92 * cw, oy)])
             cols.append((0.7, 0.7, 0.7, 1.0))
             widths.append(0.8)
+            extreme = d.role == "key" and d.source_frame in extremes_of[r]
             if d.role == "key":
                 patches.append(Rectangle((x0 + 0.03 * cw, y0 + 0.02 * chh), 0.94 * cw, 0.96 * chh, fill=False,
                                          edgecolor=_rgb(KEY_COLOUR), lw=2.2, zorder=4))
+            if extreme:  # an extreme key (issue 20): an inner frame and "x" in the caption
+                patches.append(Rectangle((x0 + 0.09 * cw, y0 + 0.06 * chh), 0.82 * cw, 0.88 * chh, fill=False,
+                                         edgecolor=_rgb(EXTREME_COLOUR_RGB), lw=1.6, zorder=4))
             elif d.role == "obake":
                 patches.append(Rectangle((x0 + 0.03 * cw, y0 + 0.02 * chh), 0.94 * cw, 0.96 * chh, fill=False,
                                          edgecolor=_rgb(GHOST_COLOUR), lw=1.2, ls="--", zorder=4))
                 patches.append(Circle((x0 + 0.85 * cw, y0 + 0.88 * chh), 0.05 * cw * 1.6, facecolor="white",
                                       edgecolor=_rgb(GHOST_COLOUR), lw=1.5, zorder=5))
-            ax.text(x0 + cw / 2, y0 + 0.04 * chh, f"{d.source_frame}·{d.hold}",
+            ax.text(x0 + cw / 2, y0 + 0.04 * chh, f"{d.source_frame}·{d.hold}" + ("·x" if extreme else ""),
                     ha="center", va="bottom", fontsize=max(4.5, min(7.0, cw_px / 11)), color="0.25")
             meta.append((line, c, int(d.source_frame), d.role))
         cells_meta.append(meta)
@@ -790,7 +811,8 @@ def contact_sheet(results, path: PathLike, *, columns: int = 20, cell: Tuple[int
     ax.text(0.01 * W, -0.1 * head_h, title or f"{_clip_name(base)}: drawings in order "
             f"({', '.join(f'{lab} {len(items)}' for lab, items in prepared)})",
             ha="left", va="top", fontsize=8.5, color="0.1", fontweight="bold")
-    ax.text(0.01 * W, -0.5 * head_h, "orange frame = key pose, dashed = obake (ghost); "
+    ax.text(0.01 * W, -0.5 * head_h, "orange frame = key pose (inner magenta frame, x = an extreme), "
+            "dashed = obake (ghost); "
             f"caption = source frame · output frames held at {s0.fps_out:g} fps",
             ha="left", va="top", fontsize=7, color="0.3")
     size_px = _save(fig, path, dpi)

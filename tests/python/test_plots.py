@@ -59,6 +59,10 @@ def test_speed_graph(result, tmp_path: Path) -> None:
     assert info["contacts"] == [list(map(tuple, c)) for c in result.analysis["contacts"]]
     assert colour_pixels(px, (214, 39, 40)) > 200  # the key pose lines and diamonds (red)
     assert colour_pixels(px, (31, 78, 156), 30) > 200  # the filtered speed (blue)
+    # The extreme keys (the synthetic clip's throw and jump top, issue 20) as magenta stars.
+    extremes = [k for k, kind in zip(result.schedule.keyposes, result.schedule.keyposes_kind) if kind == "extreme"]
+    assert extremes and info["extremes"] == extremes
+    assert colour_pixels(px, plots.EXTREME_COLOUR_RGB, 30) > 30 * len(extremes)
 
 
 def test_trajectory_plot_is_figure_2_of_an_inner_interval(result, tmp_path: Path) -> None:
@@ -120,6 +124,8 @@ def test_contact_sheet_one_method(result, tmp_path: Path) -> None:
     assert [c[3] for c in cells] == [d.role for d in s.drawings]
     assert info["columns"] == 16 and info["lines"] == -(-len(s.drawings) // 16)
     assert colour_pixels(px, plots.KEY_COLOUR, 30) > 100 * len(s.keyposes)  # key poses framed
+    extremes = s.keyposes_kind.count("extreme")
+    assert extremes and colour_pixels(px, plots.EXTREME_COLOUR_RGB, 30) > 50 * extremes  # the extremes' inner frames
     assert any(d.role == "obake" for d in s.drawings)  # the synthetic clip has obake …
     assert colour_pixels(px, plots.GHOST_COLOUR, 30) > 50  # … drawn and marked as ghosts
 
