@@ -100,8 +100,12 @@ def long_splice(repeat: int):
         rows.append([n, len(r.schedule.takes), seams, len(r.schedule.keyposes), fmt_time(t.median), fmt_time(t.cpu)])
     print("## Long splice: CMU takes end to end with their T-pose frames\n")
     print(markdown_table(["frames", "takes", "seams", "key poses", "convert (median)", "CPU"], rows))
+    import resource
+
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 2**20  # KiB -> GiB (Linux)
     print(f"\nGrowth exponent 10k -> 100k: {growth_exponent(10_000, times[10_000], 100_000, times[100_000]):.2f} "
-          f"(target <= 1.1); 100k in {fmt_time(times[100_000])} (target < 20 s).\n")
+          f"(target <= 1.1); 100k in {fmt_time(times[100_000])} (target < 20 s); this process's peak "
+          f"resident memory so far {peak:.2f} GB (target < 2 GB).\n")
 
 
 def extremes():

@@ -68,6 +68,7 @@ if $py -c "import bpy" >/dev/null 2>&1; then
 fi
 section "Methods compared (issue 7)" md $py benchmarks/bench_methods.py "${quick[@]}"
 section "In-between engine: worst cases, growth, spacing per method (issue 15)" md $py benchmarks/bench_inbetweens.py "${quick[@]}"
+section "Capture defects and extremes (issues 16, 20)" md $py benchmarks/bench_defects.py "${quick[@]}"
 
 echo "Load average at the end: $(cut -d' ' -f1-3 /proc/loadavg)." >>"$tmp"
 mv "$tmp" "$out"
