@@ -94,7 +94,7 @@ void Schedule::validate() const {
     }
     for (std::size_t t = 0; t < takes.size(); ++t) {
         const FrameRange& r = takes[t];
-        const std::string at = "take " + std::to_string(t);
+        const std::string at = "takes[" + std::to_string(t) + "]";
         if (r.last < r.first || r.first < 0 || (source.num_frames > 0 && r.last >= source.num_frames))
             fail(at + " [" + std::to_string(r.first) + ", " + std::to_string(r.last) + "] is not a range of source frames");
         if (t > 0 && r.first <= takes[t - 1].last) fail(at + " does not begin after the take before it");
@@ -104,12 +104,12 @@ void Schedule::validate() const {
     }
     for (std::size_t i = 0; i < defects.size(); ++i) {
         const ScheduleDefect& d = defects[i];
-        const std::string at = "defect " + std::to_string(i);
+        const std::string at = "defects[" + std::to_string(i) + "]";
         if (d.kind != "spike" && d.kind != "seam" && d.kind != "tpose" && d.kind != "frozen")
-            fail(at + ": kind '" + d.kind + "'; expected spike, seam, tpose or frozen");
+            fail(at + ".kind is '" + d.kind + "'; expected spike, seam, tpose or frozen");
         if (d.action != "repaired" && d.action != "split" && d.action != "excluded" && d.action != "held")
-            fail(at + ": action '" + d.action + "'; expected repaired, split, excluded or held");
-        if (d.frames.last < d.frames.first || d.frames.first < 0) fail(at + ": frames must be [first, last], first <= last");
+            fail(at + ".action is '" + d.action + "'; expected repaired, split, excluded or held");
+        if (d.frames.last < d.frames.first || d.frames.first < 0) fail(at + ".frames must be [first, last], 0 <= first <= last");
     }
     const Drawing& last = drawings.back();
     if (last.role != DrawingRole::Key || last.source_frame != keyposes.back() || last.hold != intervals.back().koma)

@@ -193,10 +193,10 @@ TEST_CASE("schedule: key kinds, takes and defects round-trip and are checked") {
     CHECK_THROWS_AS(bad.validate(), InputError);
     bad = s;
     bad.takes = {{0, 61}, {62, 100}};  // 61 is no key pose
-    CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("take 0"), InputError);
+    CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("takes[0]"), InputError);
     bad = s;
     bad.defects[0].action = "fixed";
-    CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("defect 0"), InputError);
+    CHECK_THROWS_WITH_AS(bad.validate(), doctest::Contains("defects[0].action"), InputError);
     // A file without the additions (version 1 as first written) is still read.
     std::string text = format_schedule(s);
     for (const char* field : {"keyposes_kind", "takes", "defects"}) {

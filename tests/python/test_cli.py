@@ -51,3 +51,26 @@ def test_bad_file_is_a_clear_error_not_a_traceback(tmp_path: Path) -> None:
     assert f"{bad}:" in proc.stderr
     proc = run("inspect", str(tmp_path / "missing.bvh"), check=False)
     assert proc.returncode == 2 and "cannot open" in proc.stderr
+
+
+def test_convert_reports_capture_defects(tmp_path: Path) -> None:
+    """Issue 16: `monaca convert` says in one line what it found and did, and the schedule
+    file lists the defect."""
+    import numpy as np
+
+    import monaca
+
+    m = monaca.synthetic_clip(seconds=4.0)
+    H = monaca.character_height(m.world_positions())
+    tr = np.array(m.translations)
+    tr[200, 0, 0] += 2 * H
+    g = monaca.Motion.from_arrays(m.joint_names, m.parents, m.skeleton.offsets, m.fps, m.rotations,
+                                  m.translated_joints, tr, m.skeleton.rotation_orders, m.convention)
+    src = tmp_path / "glitch.bvh"
+    monaca.write_bvh(g, src)
+    proc = run("convert", str(src), "-o", str(tmp_path / "out.bvh"), "--schedule", str(tmp_path / "s.json"))
+    lines = [ln for ln in proc.stdout.splitlines() if "capture defects" in ln]
+    assert len(lines) == 1 and "1 spike frame repaired" in lines[0] and "spike 200" in lines[0], proc.stdout
+    sched = json.loads((tmp_path / "s.json").read_text())
+    assert sched["defects"] == [{"kind": "spike", "frames": [200, 200], "action": "repaired"}]
+    assert sched["takes"] == [[0, m.num_frames - 1]]

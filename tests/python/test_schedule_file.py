@@ -32,3 +32,35 @@ def test_edited_settings_are_written(tmp_path: Path) -> None:
     after = r.schedule.to_json()
     assert after != before
     assert monaca.Schedule.from_json(after).settings == r.schedule.settings
+
+
+def test_takes_defects_and_key_kinds_round_trip(tmp_path: Path) -> None:
+    """Issues 16 and 20: a schedule with two takes, a spike, a seam with its T-pose frame and
+    extreme keys reads back equal, field by field too; a bad kind is an error naming it."""
+    import numpy as np
+    import pytest
+
+    m = monaca.synthetic_clip(seconds=4.0)
+    rot, tr = np.array(m.rotations), np.array(m.translations)
+    tr[100, 0, 0] += 2 * monaca.character_height(m.world_positions())
+    rot[0] = [0.0, 0.0, 0.0, 1.0]  # the second copy's frame 0 is a synthetic T-pose at the seam
+    tr[0] = np.array(m.translations)[0]
+    twice = monaca.Motion.from_arrays(m.joint_names, m.parents, m.skeleton.offsets, m.fps, np.concatenate([rot, rot]),
+                                      m.translated_joints, np.concatenate([tr, tr]), m.skeleton.rotation_orders,
+                                      m.convention)
+    s = monaca.convert(twice).schedule
+    kinds = {d.kind for d in s.defects}
+    assert {"spike", "seam"} <= kinds and len(s.takes) == 2 and "extreme" in s.keyposes_kind
+    text = s.to_json()
+    assert _core.normalize_schedule(json.dumps(s.to_dict()), "<fields>") == text
+    path = tmp_path / "s.json"
+    monaca.write_schedule(s, str(path))
+    assert monaca.read_schedule(str(path)) == s
+    d = json.loads(text)
+    d["keyposes_kind"][1] = "apex"
+    with pytest.raises(monaca.ParseError, match=r"keyposes_kind\[1\]"):
+        _core.normalize_schedule(json.dumps(d), "<bad>")
+    d = json.loads(text)
+    d["defects"][0]["action"] = "ignored"
+    with pytest.raises(monaca.ParseError, match=r"defects\[0\]\.action"):
+        _core.normalize_schedule(json.dumps(d), "<bad>")
