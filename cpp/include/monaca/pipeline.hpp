@@ -77,7 +77,7 @@ struct ConversionResult {
 
 /// Runs every stage: working rate, T-pose guard, H, roles, capture defects (spikes repaired,
 /// the clip split into takes at seams), key poses per take (valleys, extremes, fixed, contact,
-/// merged), contacts, cameras and cuts per take, 2D projection, in-betweens (Algorithm 2 or a
+/// merged), contacts, cameras and cuts per take, 2D projection, in-betweens (the solver or a
 /// baseline), fast motion, koma timing, torso-twist omission and IK pinning.
 ///
 /// Takes (decision, issue 16): one schedule and one output motion for the whole file. Each
@@ -86,8 +86,10 @@ struct ConversionResult {
 /// of the next, drawn as its start key held (no in-between, not fast), and the next take
 /// begins a cut. The in-between stage already works per key interval, so nothing in it
 /// changes; concatenating separately converted schedules instead would have to renumber
-/// intervals, cuts and output frames, and a host would receive several motions. Throws SettingsError, RoleError or InputError with
-/// a message naming what was wrong. `source_path` only fills the schedule's source.path.
+/// intervals, cuts and output frames, and a host would receive several motions.
+///
+/// Throws SettingsError, RoleError or InputError with a message naming what was wrong.
+/// `source_path` only fills the schedule's source.path.
 /// `threads`: how many threads run the stages whose items are independent — the key
 /// intervals' in-betweens (the costly stage), FK, the pose triangles, the projection and
 /// the pose edits: 0 = as many as the hardware has, 1 = the calling thread only,
