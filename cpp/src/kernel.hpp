@@ -40,6 +40,7 @@ public:
     JointCurves(const Positions2D& interval, CurveType curve) : p_(interval), curve_(curve) {}
 
     CurveType curve() const { return curve_; }
+    int joints() const { return p_.num_joints; }
     /// ℓ_j(s) of every joint with W_j > 0 (others 0), lengths[j·m + s], m = frames − 1.
     void lengths(const std::vector<int>& frames, const std::vector<double>& W, std::vector<double>& out);
     /// D of `frames` (segment_distances without its checks).

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iterator>
 #include <sstream>
 
 namespace monaca {
@@ -76,6 +77,29 @@ constexpr double kEnumerated = 5000.0;
 // Window passes after a grid pass (each costs about one grid pass over n·(2w + 1) frames).
 constexpr int kRefineRounds = 4;
 
+// Attempts (partition.hpp): the first pass; then, calibrated on the failed placement, once
+// more (twice for the natural cubic, whose model depends most on the placement), then with
+// larger margins. `curve`: recalibrate with the curve's own model (placement.cpp), else with
+// chords.
+struct Attempt {
+    bool recalibrate, curve;
+    double margin;
+};
+// The first chord pass's margin: adjacent D of a long tsume interval rise by a few percent a
+// segment, so a surrogate error of that size reorders them and a pass without a margin
+// fails the verdict there (05_02's 892-frame interval with 40 in-betweens: a whole second
+// grid pass, a third of its cost); with 2%, all 111 intervals dumped from the shared clips
+// pass at once, at the same stepped error.
+constexpr double kFirstChordMargin = 0.02;
+// Catmull-Rom and linear: chords, calibrated on the failed placement next, the curve model
+// only after that. The first pass's margin is first_pass_margin's, then 2% at once, since
+// the chord surrogate is within 1.9% of D at the shared clips' solutions. The natural cubic
+// models the spline throughout, without a margin until calibrated twice.
+constexpr Attempt kChordAttempts[] = {{false, false, kFirstChordMargin}, {true, false, 0.02}, {true, true, 0.02},
+                                      {true, true, 0.05},                {true, true, 0.1},   {true, true, 0.2}};
+constexpr Attempt kSplineAttempts[] = {{false, true, 0.0},  {true, true, 0.0}, {true, true, 0.0}, {true, true, 0.02},
+                                       {true, true, 0.05}, {true, true, 0.1}, {true, true, 0.2}};
+
 bool within_ratio(double a, double b, double r) {
     const double lo = std::min(a, b), hi = std::max(a, b);
     return hi <= kDistanceTolerance || hi <= r * lo * (1.0 + 1e-9);
@@ -87,6 +111,16 @@ std::vector<int> evenly_spaced(int N, int n) {
         for (int f : downsample_frames(0, N, n)) L.push_back(f);
     L.push_back(N);
     return L;
+}
+
+// No margin where the surrogate is proportional to D, so that the verdict cannot fail and the
+// programme is exact over every placement: one weighted joint on linear curves (D is its
+// polyline length over the total). The natural cubic's first pass has none either
+// (kSplineAttempts).
+double first_pass_margin(CurveType curve, const std::vector<double>& W, int joints) {
+    if (curve == CurveType::NaturalCubic) return kSplineAttempts[0].margin;
+    const long weighted = W.empty() ? joints : std::count_if(W.begin(), W.end(), [](double w) { return w > 0.0; });
+    return curve == CurveType::Linear && weighted <= 1 ? 0.0 : kChordAttempts[0].margin;
 }
 
 }  // namespace
@@ -283,28 +317,16 @@ Solved solve_count(PlacementSolver& solver, JointCurves& curves, const std::vect
         return s;
     }
 
-    // Attempts (partition.hpp): the first pass; then, calibrated on the failed placement, once
-    // more (twice for the natural cubic, whose model depends most on the placement), then
-    // with margins.
-    // `curve`: recalibrate with the curve's own model (placement.cpp), else with chords.
-    struct Attempt {
-        bool recalibrate, curve;
-        double margin;
-    };
-    // Catmull-Rom and linear: chords calibrated on the failed placement first (on the shared
-    // clips they pass by then, or with a 2% margin), the curve model only after that; the
-    // natural cubic models the spline throughout.
-    static constexpr Attempt kChord[] = {{false, false, 0.0}, {true, false, 0.0}, {true, false, 0.02},
-                                         {true, true, 0.02},  {true, true, 0.05},  {true, true, 0.1},
-                                         {true, true, 0.2}};
-    static constexpr Attempt kSpline[] = {{false, true, 0.0},  {true, true, 0.0}, {true, true, 0.0}, {true, true, 0.02},
-                                          {true, true, 0.05}, {true, true, 0.1}, {true, true, 0.2}};
     if (rule.kind == SpacingRule::Kind::Even) return solve_even(solver, curves, W, rule, n, even_tolerance);
     const bool spline = curves.curve() == CurveType::NaturalCubic;
-    const Attempt* attempts = spline ? kSpline : kChord;
-    const int n_attempts = 7;
-
+    const Attempt* attempts = spline ? kSplineAttempts : kChordAttempts;
+    const int n_attempts = spline ? static_cast<int>(std::size(kSplineAttempts)) : static_cast<int>(std::size(kChordAttempts));
+    const double first_margin = first_pass_margin(curves.curve(), W, curves.joints());
     const bool reuse = use_pass && solver.layers() >= n + 1 && solver.same_resolution(n + 1);
+    // A reused pass (the automatic count's, with no margin: the count is read off the
+    // programme's own placements) is the first attempt, with its margin.
+    const auto margin_of = [&](int a) { return a > 0 ? attempts[a].margin : reuse ? solver.margin() : first_margin; };
+
     // The first pass models the natural cubic as a spline from the start (its segments are far
     // from their chords); Catmull-Rom and linear start on chords; every recalibration models
     // the curve.
@@ -317,7 +339,7 @@ Solved solve_count(PlacementSolver& solver, JointCurves& curves, const std::vect
                 if (last.frames.empty()) break;  // no placement on the surrogate: margins cannot help
                 solver.calibrate(last.frames, attempts[a].curve);
             }
-            if (!solver.begin(rule, n + 1, attempts[a].margin)) break;
+            if (!solver.begin(rule, n + 1, margin_of(a))) break;
             solver.extend(n + 1);
             ++out.passes;
             have_pass = true;
@@ -336,7 +358,7 @@ Solved solve_count(PlacementSolver& solver, JointCurves& curves, const std::vect
         // refinement is kept when its exact D passes too.
         const int window = solver.grid() - 1;
         for (int round = 0; window > 0 && round < kRefineRounds; ++round) {
-            if (!solver.refine(rule, last, attempts[a].margin, window)) break;
+            if (!solver.refine(rule, last, margin_of(a), window)) break;
             ++out.passes;
             Placement fine;
             if (!solver.placement(n, fine) || fine.frames == last.frames) break;
@@ -345,7 +367,7 @@ Solved solve_count(PlacementSolver& solver, JointCurves& curves, const std::vect
             last = std::move(fine);
             D = std::move(fine_D);
         }
-        out.margin = attempts[a].margin;
+        out.margin = margin_of(a);
         return finish(last, std::move(D), n);
     }
     if (rule.kind == SpacingRule::Kind::Fast && rule.allocation >= 0) {

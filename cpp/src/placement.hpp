@@ -80,6 +80,8 @@ public:
     /// The pass's resolution: candidates every `grid()` frames (1 = every frame), segments
     /// at most `band()` frames long (N = no limit). Exact over all placements when both are.
     int grid() const { return g_; }
+    /// The current pass's margin μ.
+    double margin() const { return margin_; }
     int band() const { return std::min(N_, B_ * g_); }
     /// Σ over the interval's frames of the squared distance (every joint, units of H²) to
     /// the drawing at the nearer end of its segment: the objective of the tsume and fast rules.

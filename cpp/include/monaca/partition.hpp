@@ -24,10 +24,12 @@
 //     (placement.cpp). The constraints bound D̃ of a segment by a window around its
 //     neighbour's, so each state's best predecessor is a sliding-window minimum.
 //   Verdict on the exact D: every result is checked on Algorithm 1's D of its own curves.
-//     When the check fails, the surrogate is calibrated on the failed placement and solved
-//     again (at most twice), then solved with margins μ = 2%, 5%, 10%, 20% on every
-//     inequality; measured on the shared clips, every Catmull-Rom case passes by the first
-//     calibration or a 2% margin.
+//     Every inequality carries a margin μ: Catmull-Rom and linear pass first with μ = 2%
+//     (their chord surrogate is within 1.9% of D at the shared clips' solutions), the
+//     natural cubic with none. When the check fails, the surrogate is calibrated on the
+//     failed placement and solved again (the natural cubic twice), then solved with margins
+//     μ = 2%, 5%, 10%, 20%; measured on the shared clips, every Catmull-Rom case passes by
+//     the first calibration.
 //   Relaxation (spec §3.5, in this order): when no placement of n in-betweens passes, n is
 //     lowered to the largest count that does (a held key is what an animator draws); the
 //     result records the requested count and why (Relaxation). n = 0 always passes.
