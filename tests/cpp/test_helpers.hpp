@@ -2,6 +2,7 @@
 #pragma once
 
 #include "monaca/motion.hpp"
+#include "monaca/types.hpp"
 
 #include <doctest/doctest.h>
 
@@ -10,6 +11,24 @@
 #include <string>
 
 namespace monaca_test {
+
+/// A 2D interval for the in-between solver: a joint accelerating then decelerating along a
+/// bent path (ease-in/ease-out, speed peak at `peak` · N), a second joint swinging with it,
+/// the others still.
+inline monaca::Positions2D ease_motion(int N, double peak = 0.5, int joints = 3) {
+    const double pi = std::acos(-1.0);
+    monaca::Positions2D p(N + 1, joints);
+    for (int k = 0; k <= N; ++k) {
+        const double u = static_cast<double>(k) / N;
+        // Piecewise warp so that the speed peaks at u = peak: progress goes through ½ there.
+        const double w = u < peak ? 0.5 * u / peak : 0.5 + 0.5 * (u - peak) / (1.0 - peak);
+        const double x = 0.5 * (1.0 - std::cos(pi * w));  // 0 → 1, fastest at w = ½
+        p.at(k, 0) = monaca::Vec2(x, 0.2 * std::sin(pi * x));
+        if (joints > 1) p.at(k, 1) = monaca::Vec2(0.3 * std::cos(2.0 * x), 0.3 * std::sin(2.0 * x) + 0.5);
+        for (int j = 2; j < joints; ++j) p.at(k, j) = monaca::Vec2(0.1 * j, -0.3);
+    }
+    return p;
+}
 
 inline double quat_angle(const monaca::Quat& a, const monaca::Quat& b) {
     // atan2 of the relative rotation keeps precision near 0, where acos(dot) loses half the digits.

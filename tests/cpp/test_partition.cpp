@@ -17,26 +17,12 @@
 #include <string>
 #include <vector>
 
+#include "test_helpers.hpp"
+
 using namespace monaca;
+using monaca_test::ease_motion;
 
 namespace {
-
-const double kPi = std::acos(-1.0);
-
-// A joint accelerating then decelerating along a bent path (ease-in/ease-out, speed peak at
-// `peak` · N), a second joint swinging with it, a third that stays still.
-Positions2D ease_motion(int N, double peak = 0.5, int joints = 3) {
-    Positions2D p(N + 1, joints);
-    for (int k = 0; k <= N; ++k) {
-        const double u = static_cast<double>(k) / N;
-        const double w = u < peak ? 0.5 * u / peak : 0.5 + 0.5 * (u - peak) / (1.0 - peak);
-        const double x = 0.5 * (1.0 - std::cos(kPi * w));  // 0 → 1, fastest at w = ½
-        p.at(k, 0) = Vec2(x, 0.2 * std::sin(kPi * x));
-        if (joints > 1) p.at(k, 1) = Vec2(0.3 * std::cos(2.0 * x), 0.3 * std::sin(2.0 * x) + 0.5);
-        for (int j = 2; j < joints; ++j) p.at(k, j) = Vec2(0.1 * j, -0.3);
-    }
-    return p;
-}
 
 // A smooth random path for `joints` joints: speed a sum of bumps, heading drifting.
 Positions2D random_motion(int N, int joints, unsigned seed) {
