@@ -19,10 +19,13 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
 
+# With clang the directory is configured for the fuzz targets too (MONACA_BUILD_FUZZERS: the
+# library gains libFuzzer's coverage instrumentation, which the sanitizer runtimes accept), so
+# that scripts/fuzz.sh can build them on the same instrumented library (MONACA_FUZZ_BUILD).
 if command -v clang++-14 >/dev/null 2>&1 && dpkg -s libclang-rt-14-dev >/dev/null 2>&1; then
-  cc=clang-14; cxx=clang++-14
+  cc=clang-14; cxx=clang++-14; fuzzers=ON
 else
-  cc=gcc; cxx=g++
+  cc=gcc; cxx=g++; fuzzers=OFF
 fi
 generator=()
 command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
@@ -32,7 +35,7 @@ build=build/asan
 CC=$cc CXX=$cxx cmake -S . -B "$build" "${generator[@]}" \
   -DMONACA_SANITIZE=ON -DMONACA_SCALAR=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
-  -DMONACA_BUILD_TESTS=ON -DMONACA_BUILD_EXAMPLES=OFF -DMONACA_BUILD_PYTHON=OFF >/dev/null
+  -DMONACA_BUILD_TESTS=ON -DMONACA_BUILD_FUZZERS=$fuzzers -DMONACA_BUILD_EXAMPLES=OFF -DMONACA_BUILD_PYTHON=OFF >/dev/null
 echo "sanitize: building monaca_tests with $cxx (ASan + UBSan)"
 start=$SECONDS
 cmake --build "$build" --target monaca_tests -j"${MONACA_JOBS:-2}" >"$build/build.log" 2>&1 || {

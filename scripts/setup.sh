@@ -11,6 +11,8 @@ extras=""
 [ "${1:-}" = "--test" ] && extras="[test,blender,usd]"
 
 apt_packages=(libglm-dev doctest-dev nlohmann-json3-dev)
+# ccache: scripts/test.sh builds the same core for two Pythons and the C++ tests.
+[ "${1:-}" = "--test" ] && apt_packages+=(ccache)
 missing=()
 for p in "${apt_packages[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then
@@ -18,6 +20,10 @@ if [ ${#missing[@]} -gt 0 ]; then
   echo "setup: installing Debian packages: ${missing[*]}"
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
+
+if [ "${1:-}" = "--test" ] && command -v ccache >/dev/null 2>&1; then
+  export CMAKE_CXX_COMPILER_LAUNCHER=ccache CMAKE_C_COMPILER_LAUNCHER=ccache
 fi
 
 if [ ! -x .venv/bin/python ]; then

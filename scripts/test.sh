@@ -4,6 +4,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --test
+# The core's sources compile alike for the package (cp311 above, cp313 below) and the C++
+# tests: ccache (installed by setup.sh --test) compiles them once.
+if command -v ccache >/dev/null 2>&1; then
+  export CMAKE_CXX_COMPILER_LAUNCHER=ccache CMAKE_C_COMPILER_LAUNCHER=ccache
+fi
 
 generator=()
 command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
@@ -11,7 +16,12 @@ cmake -S . -B build/cpp "${generator[@]}" -DMONACA_BUILD_TESTS=ON -DCMAKE_BUILD_
 cmake --build build/cpp -j2
 ctest --test-dir build/cpp --output-on-failure
 bash scripts/sanitize.sh
-bash scripts/fuzz.sh 60
+# The fuzz targets on sanitize.sh's instrumented library (built with clang there).
+if grep -q '^MONACA_BUILD_FUZZERS:BOOL=ON' build/asan/CMakeCache.txt; then
+  MONACA_FUZZ_BUILD=build/asan bash scripts/fuzz.sh 60
+else
+  bash scripts/fuzz.sh 60
+fi
 
 # One extension zip for every Blender (issue 17): a cp311 wheel (Blender 4.2-5.0) and a cp313
 # wheel (5.1-5.3, built in the 5.3.1 venv), manylinux-repaired; each Blender run installs it,
@@ -25,8 +35,9 @@ export MONACA_TEST_ZIP
 MONACA_WHEEL_DIR="$PWD/build/blender-wheels"
 export MONACA_WHEEL_DIR
 
-# The Blender oracle must run, not be skipped, wherever this script runs (CI included).
-MONACA_REQUIRE_BLENDER=1 .venv/bin/python -m pytest "$@"
+# The Blender oracle must run, not be skipped, wherever this script runs (CI included). Two
+# workers (pytest-xdist): the tests are independent, and most of them are CPU-bound.
+MONACA_REQUIRE_BLENDER=1 .venv/bin/python -m pytest -n 2 "$@"
 # The add-on and the FK oracle under Blender 4.2 LTS as well (its own venv: bpy pins numpy).
 bash scripts/test_blender42.sh
 # The add-on under Blender 5.3.1 (Python 3.13, its own venv).
