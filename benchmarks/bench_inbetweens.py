@@ -5,8 +5,9 @@ the interval's length L and the count n, and what it draws against the baselines
 
 1. Whole commands (``monaca convert``, a process each, as a user runs it; median of
    --repeat runs, interleaved so that the machine's load hits every method alike):
-   * cmu/cgspeed_mb/05_02.bvh ``--keyposes 1 --inbetweens 40``: MoNACA against
-     ``--method morishima`` with the same keys and counts (target: ratio ≤ 1);
+   * cmu/cgspeed_mb/05_02.bvh ``--keyposes 1 --inbetweens 40 --no-keyposes-extremes`` (the
+     issue's one long interval): MoNACA against ``--method morishima`` with the same keys
+     and counts (target: ratio ≤ 1), and the same without ``--no-keyposes-extremes``;
    * the same with the automatic count (``--keyposes 1``) against that Morishima run
      (target ≤ 3);
    * a 10,000-frame file of shared takes spliced end to end (05_02 and 05_13, one subject,
@@ -91,11 +92,18 @@ def commands(cases: Dict[str, List[str]], repeat: int) -> Dict[str, float]:
 def whole_commands(repeat: int, quick: bool) -> str:
     tmp = Path(tempfile.mkdtemp(prefix="monaca-bench-"))
     out = lambda name: ["-o", str(tmp / f"{name}.bvh"), "--schedule", str(tmp / f"{name}.json")]  # noqa: E731
+    # The issue's case is one key pose: an 892-frame interval. Since issue 20 the limbs'
+    # extremes join the key poses by default, so `--keyposes 1` alone gives five intervals;
+    # both are measured.
+    one = ["--no-keyposes-extremes"]
     cases = {
-        "monaca, keyposes 1, 40 in-betweens": [str(CLIP), "--keyposes", "1", "--inbetweens", "40", *out("a")],
-        "morishima, keyposes 1, 40 in-betweens": [str(CLIP), "--keyposes", "1", "--inbetweens", "40",
+        "monaca, keyposes 1, 40 in-betweens": [str(CLIP), "--keyposes", "1", "--inbetweens", "40", *one, *out("a")],
+        "morishima, keyposes 1, 40 in-betweens": [str(CLIP), "--keyposes", "1", "--inbetweens", "40", *one,
                                                   "--method", "morishima", *out("b")],
-        "monaca, keyposes 1, automatic count": [str(CLIP), "--keyposes", "1", *out("c")],
+        "monaca, keyposes 1, automatic count": [str(CLIP), "--keyposes", "1", *one, *out("c")],
+        "monaca, keyposes 1 + extremes, 40": [str(CLIP), "--keyposes", "1", "--inbetweens", "40", *out("e")],
+        "morishima, keyposes 1 + extremes, 40": [str(CLIP), "--keyposes", "1", "--inbetweens", "40",
+                                                 "--method", "morishima", *out("f")],
     }
     spliced = tmp / "spliced.bvh"
     n_spliced = spliced_bvh(SPLICE, 10_000, spliced)
@@ -104,20 +112,22 @@ def whole_commands(repeat: int, quick: bool) -> str:
     t = commands(cases, repeat)
     names = list(cases)
     rows = [
-        ["05_02 `--keyposes 1 --inbetweens 40`", f"{t[names[0]]:.2f} s", f"{t[names[1]]:.2f} s (Morishima)",
-         f"{t[names[0]] / t[names[1]]:.2f}", "≤ 1"],
-        ["05_02 `--keyposes 1`, automatic count", f"{t[names[2]]:.2f} s", f"{t[names[1]]:.2f} s (Morishima, 40)",
+        ["05_02 `--keyposes 1 --inbetweens 40 --no-keyposes-extremes` (one 892-frame interval)",
+         f"{t[names[0]]:.2f} s", f"{t[names[1]]:.2f} s (Morishima)", f"{t[names[0]] / t[names[1]]:.2f}", "≤ 1"],
+        ["the same, automatic count", f"{t[names[2]]:.2f} s", f"{t[names[1]]:.2f} s (Morishima, 40)",
          f"{t[names[2]] / t[names[1]]:.2f}", "≤ 3"],
+        ["05_02 `--keyposes 1 --inbetweens 40`, extremes on (five intervals, the longest 432 frames)",
+         f"{t[names[3]]:.2f} s", f"{t[names[4]]:.2f} s (Morishima)", f"{t[names[3]] / t[names[4]]:.2f}", "≤ 1"],
     ]
     if not quick:
-        rows.append([f"{n_spliced} frames of 05_02 + 05_13 spliced", f"{t[names[3]]:.2f} s", "—", "—", "< 10 s"])
+        rows.append([f"{n_spliced} frames of 05_02 + 05_13 spliced", f"{t[names[5]]:.2f} s", "—", "—", "< 10 s"])
     return ("### Whole commands (`monaca convert`, a process each)\n\n" + load_note() + "\n\n" +
             markdown_table(["case", "MoNACA", "baseline, same run", "ratio", "target"], rows))
 
 
 def growth(repeat: int) -> str:
     m = monaca.read_bvh(str(CLIP))
-    r = monaca.convert(m, keyposes=1, inbetweens=1, fast=False)
+    r = monaca.convert(m, keyposes=1, inbetweens=1, fast=False, keyposes__extremes=False)
     i = max(range(len(r.schedule.intervals)), key=lambda k: r.schedule.intervals[k].end - r.schedule.intervals[k].start)
     iv = r.interval_projection(i)
     roles = r.analysis["roles"].as_dict()
