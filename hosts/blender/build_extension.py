@@ -137,9 +137,27 @@ def build_wheels(pythons: Sequence[str], manylinux: bool) -> List[Path]:
     tags = [python_tag(w) for w in out]
     if len(set(tags)) != len(tags):
         raise SystemExit(f"two wheels for the same Python: {[w.name for w in out]}")
-    if "cp311" in tags and len(out) > 1:
-        tagger = wheel_tags_command(pythons)
-        out = [w if python_tag(w) == "cp311" else build_tag_zero(w, tagger) for w in out]
+    return out
+
+
+def for_blender42(wheels: Sequence[Path], pythons: Sequence[str]) -> List[Path]:
+    """The wheels with build tag ``0`` on every one that is not cp311 (and has no build tag),
+    when a cp311 wheel is among them, so that Blender 4.2.0 installs the cp311 one (module
+    docstring). Wheels outside build/blender-wheels are copied there first, not changed."""
+    if not any(python_tag(w) == "cp311" for w in wheels):
+        return list(wheels)
+    todo = [w for w in wheels if python_tag(w) != "cp311" and len(w.stem.split("-")) == 5]
+    if not todo:
+        return list(wheels)
+    tagger = wheel_tags_command(pythons)
+    out = []
+    for w in wheels:
+        if w in todo:
+            if w.parent.resolve() != WHEELS.resolve():
+                WHEELS.mkdir(parents=True, exist_ok=True)
+                w = Path(shutil.copy2(w, WHEELS / w.name))
+            w = build_tag_zero(w, tagger)
+        out.append(w)
     return out
 
 
@@ -266,6 +284,7 @@ def main(argv=None) -> int:
         wheels = [w.resolve() for w in args.wheel]
     elif not args.no_wheel:
         wheels = build_wheels(args.python or [sys.executable], not args.no_manylinux)
+    wheels = for_blender42(wheels, args.python or [sys.executable])
     src = stage(wheels)
     out = pack(src, args.output_dir / f"monaca_blender-{version}.zip", sys.executable)
     with zipfile.ZipFile(out) as zf:
