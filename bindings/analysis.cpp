@@ -3,6 +3,7 @@
 // plain dicts of the C++ field names, so the Python dataclasses in monaca/analysis.py take
 // their defaults from the C++ structs (one source of truth) and an unknown key is an error.
 #include "bindings.hpp"
+#include "settings_dict.hpp"
 
 #include "monaca/contacts.hpp"
 #include "monaca/keyposes.hpp"
@@ -16,6 +17,10 @@ using namespace monaca;
 using monaca_py::CArray;
 
 namespace {
+
+using monaca_py::copy_of;
+using monaca_py::reject_rest;
+using monaca_py::take;
 
 std::vector<double> doubles_1d(const py::handle& obj, const char* what) {
     CArray arr = CArray::ensure(obj);
@@ -49,26 +54,6 @@ EdgeMode edge_from_string(const std::string& s, const char* what) {
 }
 
 // --- settings <-> dict -------------------------------------------------------------------
-
-// A real copy (py::dict(d) would share the object): `take` consumes keys.
-py::dict copy_of(const py::dict& d) { return py::reinterpret_steal<py::dict>(PyDict_Copy(d.ptr())); }
-
-template <class T>
-void take(py::dict& d, const char* key, T& field, const std::string& prefix) {
-    if (!d.contains(key)) return;
-    try {
-        field = d[key].cast<T>();
-    } catch (const py::cast_error&) {
-        throw SettingsError(prefix + key, "has the wrong type");
-    }
-    PyDict_DelItemString(d.ptr(), key);
-}
-
-void reject_rest(const py::dict& d, const std::string& prefix) {
-    for (auto item : d)
-        throw SettingsError(prefix + py::str(item.first).cast<std::string>(),
-                            "is not a setting of " + prefix.substr(0, prefix.size() - 1));
-}
 
 KeyposeSettings keypose_settings(const py::dict& in) {
     py::dict d = copy_of(in);

@@ -2,6 +2,7 @@
 // algorithms are in cpp/src/defects.cpp and extremes.cpp. Settings cross as dicts of the C++
 // field names with the defaults exposed, as in analysis.cpp.
 #include "bindings.hpp"
+#include "settings_dict.hpp"
 
 #include "monaca/defects.hpp"
 #include "monaca/extremes.hpp"
@@ -57,24 +58,9 @@ py::dict report_dict(const DefectReport& r) {
 
 namespace {
 
-py::dict copy_of(const py::dict& d) { return py::reinterpret_steal<py::dict>(PyDict_Copy(d.ptr())); }
-
-template <class T>
-void take(py::dict& d, const char* key, T& field, const std::string& prefix) {
-    if (!d.contains(key)) return;
-    try {
-        field = d[key].cast<T>();
-    } catch (const py::cast_error&) {
-        throw SettingsError(prefix + key, "has the wrong type");
-    }
-    PyDict_DelItemString(d.ptr(), key);
-}
-
-void reject_rest(const py::dict& d, const std::string& prefix) {
-    for (auto item : d)
-        throw SettingsError(prefix + py::str(item.first).cast<std::string>(),
-                            "is not a setting of " + prefix.substr(0, prefix.size() - 1));
-}
+using monaca_py::copy_of;
+using monaca_py::reject_rest;
+using monaca_py::take;
 
 DefectSettings defect_settings(const py::dict& in) {
     py::dict d = copy_of(in);

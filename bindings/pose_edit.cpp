@@ -3,6 +3,7 @@
 // field names so that monaca/pose_edit.py takes its defaults from the C++ struct (one source
 // of truth); an unknown key is an error naming it. Quaternions are (x, y, z, w).
 #include "bindings.hpp"
+#include "settings_dict.hpp"
 
 #include "monaca/ik.hpp"
 #include "monaca/pose_edit.hpp"
@@ -16,19 +17,9 @@ using monaca_py::CArray;
 
 namespace {
 
-py::dict copy_of(const py::dict& d) { return py::reinterpret_steal<py::dict>(PyDict_Copy(d.ptr())); }
-
-template <class T>
-bool take(py::dict& d, const char* key, T& field, const std::string& prefix) {
-    if (!d.contains(key)) return false;
-    try {
-        field = d[key].cast<T>();
-    } catch (const py::cast_error&) {
-        throw SettingsError(prefix + key, "has the wrong type");
-    }
-    PyDict_DelItemString(d.ptr(), key);
-    return true;
-}
+using monaca_py::copy_of;
+using monaca_py::reject_rest;
+using monaca_py::take;
 
 template <class T>
 void take_optional(py::dict& d, const char* key, std::optional<T>& field, const std::string& prefix) {
@@ -38,12 +29,6 @@ void take_optional(py::dict& d, const char* key, std::optional<T>& field, const 
     }
     T v{};
     if (take(d, key, v, prefix)) field = v;
-}
-
-void reject_rest(const py::dict& d, const std::string& prefix, const char* what) {
-    for (auto item : d)
-        throw SettingsError(prefix + py::str(item.first).cast<std::string>(),
-                            std::string("is not a setting of ") + what);
 }
 
 PoseEditSettings settings_from(const py::dict& in) {

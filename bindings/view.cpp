@@ -3,6 +3,7 @@
 // Settings and cameras cross as plain dicts of the C++ field names, so the Python
 // dataclasses in monaca/view.py take their defaults from the C++ structs.
 #include "bindings.hpp"
+#include "settings_dict.hpp"
 
 #include "monaca/cuts.hpp"
 #include "monaca/view.hpp"
@@ -16,6 +17,10 @@ using namespace monaca;
 using monaca_py::CArray;
 
 namespace {
+
+using monaca_py::copy_of;
+using monaca_py::reject_rest;
+using monaca_py::take;
 
 // --- arrays -----------------------------------------------------------------------------
 
@@ -71,31 +76,10 @@ monaca_py::FramesJointsArg<Positions> positions_from(const py::handle& obj) {
 }
 
 // --- settings and cameras <-> dict ------------------------------------------------------
-// The same take / reject_rest pattern as bindings/analysis.cpp (kept file-local there).
-
-py::dict copy_of(const py::dict& d) { return py::reinterpret_steal<py::dict>(PyDict_Copy(d.ptr())); }
-
-template <class T>
-void take(py::dict& d, const char* key, T& field, const std::string& prefix) {
-    if (!d.contains(key)) return;
-    try {
-        field = d[key].cast<T>();
-    } catch (const py::cast_error&) {
-        throw SettingsError(prefix + key, "has the wrong type");
-    }
-    PyDict_DelItemString(d.ptr(), key);
-}
-
 void take_vec3(py::dict& d, const char* key, Vec3& field, const std::string& prefix) {
     if (!d.contains(key)) return;
     field = vec3_from(d[key], (prefix + key).c_str());
     PyDict_DelItemString(d.ptr(), key);
-}
-
-void reject_rest(const py::dict& d, const std::string& prefix) {
-    for (auto item : d)
-        throw SettingsError(prefix + py::str(item.first).cast<std::string>(),
-                            "is not a setting of " + prefix.substr(0, prefix.size() - 1));
 }
 
 ViewSettings view_settings(const py::dict& in) {
