@@ -22,12 +22,6 @@ py::dict info_dict(const SettingInfo& i) {
     return d;
 }
 
-py::list spans(const std::vector<FrameRange>& v) {
-    py::list out;
-    for (const FrameRange& r : v) out.append(py::make_tuple(r.first, r.last));
-    return out;
-}
-
 py::dict analysis_dict(Analysis& an) {
     py::dict d;
     d["height"] = an.height;
@@ -50,7 +44,7 @@ py::dict analysis_dict(Analysis& an) {
     }
     d["candidates"] = cands;
     py::list contacts;
-    for (const FootContacts& f : an.contacts) contacts.append(spans(f.spans));
+    for (const FootContacts& f : an.contacts) contacts.append(monaca_py::ranges(f.spans));
     d["contacts"] = contacts;
     d["projected"] = monaca_py::to_numpy(std::move(an.projected), 2);
     d["interval_ends"] = monaca_py::to_numpy(std::move(an.interval_ends), 2);
