@@ -19,6 +19,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#if (defined(__SSE2__) || defined(_M_X64)) && !defined(MONACA_NO_SIMD)
+#include <emmintrin.h>
+#endif
 #include <limits>
 #include <numeric>
 #include <unordered_map>
@@ -52,12 +55,15 @@ constexpr double kGaussW[kGaussPoints] = {0.17392742256872692, 0.326072577431273
 enum Phase { kBefore = 0, kSpan = 1, kAfter = 2 };
 
 std::uint64_t trajectory_hash(const Positions2D& p, int joint) {
-    std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the coordinates' bytes
+    // FNV-1a over the coordinates' 64-bit words (a byte at a time, its chain of multiplies was
+    // a tenth of a small interval's solve); same_trajectory decides, the hash only sorts.
+    static_assert(sizeof(Vec2) == 2 * sizeof(std::uint64_t), "a position is two doubles");
+    std::uint64_t h = 1469598103934665603ull;
     for (int f = 0; f < p.num_frames; ++f) {
         const Vec2& v = p.at(f, joint);
-        unsigned char bytes[sizeof(Vec2)];
-        std::memcpy(bytes, &v, sizeof bytes);
-        for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ull;
+        std::uint64_t words[2];
+        std::memcpy(words, &v, sizeof words);
+        for (std::uint64_t w : words) h = (h ^ w) * 1099511628211ull;
     }
     return h;
 }
@@ -66,6 +72,20 @@ bool same_trajectory(const Positions2D& p, int a, int b) {
     for (int f = 0; f < p.num_frames; ++f)
         if (std::memcmp(&p.at(f, a), &p.at(f, b), sizeof(Vec2)) != 0) return false;
     return true;
+}
+
+// offsets[0..n) = 0..n − 1 ordered by value[offset], ties by offset (a stable sort). D̃ ≥ 0,
+// and the bits of a non-negative float order as the float does, so one sort of the packed
+// (value, offset) keys does it.
+void sort_offsets(const float* value, std::uint16_t* offsets, int n, std::vector<std::uint64_t>& keys) {
+    keys.resize(static_cast<std::size_t>(n));
+    for (int o = 0; o < n; ++o) {
+        std::uint32_t bits;
+        std::memcpy(&bits, &value[o], sizeof bits);
+        keys[static_cast<std::size_t>(o)] = (static_cast<std::uint64_t>(bits) << 16) | static_cast<std::uint64_t>(o);
+    }
+    std::sort(keys.begin(), keys.end());
+    for (int o = 0; o < n; ++o) offsets[o] = static_cast<std::uint16_t>(keys[static_cast<std::size_t>(o)] & 0xffffu);
 }
 
 }  // namespace
@@ -119,32 +139,74 @@ PlacementSolver::PlacementSolver(const Positions2D& p, const std::vector<double>
         c2_[static_cast<std::size_t>(f)] = sq;
         s2_[static_cast<std::size_t>(f) + 1] = s2_[static_cast<std::size_t>(f)] + sq;
     }
-}
-
-// Σ_{t=a..b} Σ_joints |C(t) − C(c)|², from the prefix sums.
-double PlacementSolver::block_cost(int a, int b, int c) const {
-    if (b < a) return 0.0;
-    const std::size_t L = static_cast<std::size_t>(lanes_);
-    const double* ax = &s1x_[static_cast<std::size_t>(a) * L];
-    const double* bx = &s1x_[static_cast<std::size_t>(b + 1) * L];
-    const double* ay = &s1y_[static_cast<std::size_t>(a) * L];
-    const double* by = &s1y_[static_cast<std::size_t>(b + 1) * L];
-    const double* cx = &x_[static_cast<std::size_t>(c) * L];
-    const double* cy = &y_[static_cast<std::size_t>(c) * L];
-    double cross = 0.0;
-    for (std::size_t q = 0; q < L; ++q) cross += multiplicity_[q] * (cx[q] * (bx[q] - ax[q]) + cy[q] * (by[q] - ay[q]));
-    const double v = (s2_[static_cast<std::size_t>(b) + 1] - s2_[static_cast<std::size_t>(a)]) - 2.0 * cross +
-                     static_cast<double>(b - a + 1) * c2_[static_cast<std::size_t>(c)];
-    return std::max(0.0, v);
+    wx_.resize(x_.size());
+    wy_.resize(y_.size());
+    at_self_.assign(static_cast<std::size_t>(F), 0.0);
+    at_next_.assign(static_cast<std::size_t>(F), 0.0);
+    for (int f = 0; f < F; ++f) {
+        double self = 0.0, next = 0.0;
+        for (std::size_t q = 0; q < L; ++q) {
+            const std::size_t at = static_cast<std::size_t>(f) * L + q;
+            wx_[at] = multiplicity_[q] * x_[at];
+            wy_[at] = multiplicity_[q] * y_[at];
+            self += wx_[at] * s1x_[at] + wy_[at] * s1y_[at];
+            next += wx_[at] * s1x_[at + L] + wy_[at] * s1y_[at + L];
+        }
+        at_self_[static_cast<std::size_t>(f)] = self;
+        at_next_[static_cast<std::size_t>(f)] = next;
+    }
 }
 
 // The objective of a segment (spec §3.5 "the most faithful"): its frames are shown by the
 // nearer of its two drawings in source time; the squared distance to it, summed. Summed over
 // segments it bounds the stepped DTW error that quality.py reports (which may also choose
-// the split), and it is additive, which the programme needs.
+// the split), and it is additive, which the programme needs. From the prefix sums, a block
+// [a, b] shown by c costs S2(a..b) − 2 C(c)·S1(a..b) + (b − a + 1)|C(c)|²; the cross terms at
+// the segment's ends are per frame (at_next_, at_self_), so a segment costs two dot products
+// over the lanes, both with S1 at its middle.
 double PlacementSolver::objective(int fi, int fj) const {
     const int mid = (fi + fj) / 2;
-    return block_cost(fi + 1, mid, fi) + block_cost(mid + 1, fj - 1, fj);
+    const std::size_t L = static_cast<std::size_t>(lanes_);
+    const double* sx = &s1x_[static_cast<std::size_t>(mid + 1) * L];
+    const double* sy = &s1y_[static_cast<std::size_t>(mid + 1) * L];
+    const double* ix = &wx_[static_cast<std::size_t>(fi) * L];
+    const double* iy = &wy_[static_cast<std::size_t>(fi) * L];
+    const double* jx = &wx_[static_cast<std::size_t>(fj) * L];
+    const double* jy = &wy_[static_cast<std::size_t>(fj) * L];
+    // Two partial sums each, of the even and the odd lanes: one SSE2 register (the compiler
+    // keeps a sum's order, so it cannot vectorize the plain loop); the scalar fallback adds in
+    // the same order, to the same bits.
+    double u0 = 0.0, u1 = 0.0, v0 = 0.0, v1 = 0.0;
+    std::size_t q = 0;
+#if (defined(__SSE2__) || defined(_M_X64)) && !defined(MONACA_NO_SIMD)
+    __m128d u2 = _mm_setzero_pd(), v2 = _mm_setzero_pd();
+    for (; q + 1 < L; q += 2) {
+        const __m128d x = _mm_loadu_pd(sx + q), y = _mm_loadu_pd(sy + q);
+        u2 = _mm_add_pd(u2, _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(ix + q), x), _mm_mul_pd(_mm_loadu_pd(iy + q), y)));
+        v2 = _mm_add_pd(v2, _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(jx + q), x), _mm_mul_pd(_mm_loadu_pd(jy + q), y)));
+    }
+    u0 = _mm_cvtsd_f64(u2);
+    u1 = _mm_cvtsd_f64(_mm_unpackhi_pd(u2, u2));
+    v0 = _mm_cvtsd_f64(v2);
+    v1 = _mm_cvtsd_f64(_mm_unpackhi_pd(v2, v2));
+#else
+    for (; q + 1 < L; q += 2) {
+        u0 += ix[q] * sx[q] + iy[q] * sy[q];
+        u1 += ix[q + 1] * sx[q + 1] + iy[q + 1] * sy[q + 1];
+        v0 += jx[q] * sx[q] + jy[q] * sy[q];
+        v1 += jx[q + 1] * sx[q + 1] + jy[q + 1] * sy[q + 1];
+    }
+#endif
+    if (q < L) {
+        u0 += ix[q] * sx[q] + iy[q] * sy[q];
+        v0 += jx[q] * sx[q] + jy[q] * sy[q];
+    }
+    const double u = u0 + u1, v = v0 + v1;
+    const std::size_t i = static_cast<std::size_t>(fi), j = static_cast<std::size_t>(fj), h = static_cast<std::size_t>(mid);
+    // Frames fi + 1 .. mid shown by fi, mid + 1 .. fj − 1 by fj.
+    const double left = (s2_[h + 1] - s2_[i + 1]) - 2.0 * (u - at_next_[i]) + static_cast<double>(mid - fi) * c2_[i];
+    const double right = (s2_[j] - s2_[h + 1]) - 2.0 * (at_self_[j] - v) + static_cast<double>(fj - 1 - mid) * c2_[j];
+    return std::max(0.0, left) + std::max(0.0, right);
 }
 
 double PlacementSolver::stepped_cost(const std::vector<int>& frames) const {
@@ -158,16 +220,37 @@ double PlacementSolver::surrogate(int fi, int fj) const {
     const std::size_t L = static_cast<std::size_t>(lanes_);
     double sum = 0.0;
     if (model_ == Model::Chord) {
-        // The hot loop of the tables: contiguous lanes, vectorized (-fno-math-errno).
+        // The hot loop of the tables: contiguous lanes, two partial sums (even and odd lanes)
+        // as in objective().
         const double* xi = &x_[static_cast<std::size_t>(fi) * L];
         const double* xj = &x_[static_cast<std::size_t>(fj) * L];
         const double* yi = &y_[static_cast<std::size_t>(fi) * L];
         const double* yj = &y_[static_cast<std::size_t>(fj) * L];
-        for (std::size_t q = 0; q < L; ++q) {
-            const double dx = xj[q] - xi[q], dy = yj[q] - yi[q];
-            sum += norm_[q] * std::sqrt(dx * dx + dy * dy);
+        double s0 = 0.0, s1 = 0.0;
+        std::size_t q = 0;
+#if (defined(__SSE2__) || defined(_M_X64)) && !defined(MONACA_NO_SIMD)
+        __m128d s2 = _mm_setzero_pd();
+        for (; q + 1 < L; q += 2) {
+            const __m128d dx = _mm_sub_pd(_mm_loadu_pd(xj + q), _mm_loadu_pd(xi + q));
+            const __m128d dy = _mm_sub_pd(_mm_loadu_pd(yj + q), _mm_loadu_pd(yi + q));
+            const __m128d chord = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)));
+            s2 = _mm_add_pd(s2, _mm_mul_pd(_mm_loadu_pd(&norm_[q]), chord));
         }
-        return sum;
+        s0 = _mm_cvtsd_f64(s2);
+        s1 = _mm_cvtsd_f64(_mm_unpackhi_pd(s2, s2));
+#else
+        for (; q + 1 < L; q += 2) {
+            const double dx0 = xj[q] - xi[q], dy0 = yj[q] - yi[q];
+            const double dx1 = xj[q + 1] - xi[q + 1], dy1 = yj[q + 1] - yi[q + 1];
+            s0 += norm_[q] * std::sqrt(dx0 * dx0 + dy0 * dy0);
+            s1 += norm_[q + 1] * std::sqrt(dx1 * dx1 + dy1 * dy1);
+        }
+#endif
+        if (q < L) {
+            const double dx = xj[q] - xi[q], dy = yj[q] - yi[q];
+            s0 += norm_[q] * std::sqrt(dx * dx + dy * dy);
+        }
+        return s0 + s1;
     }
     for (std::size_t q = 0; q < L; ++q)
         if (norm_[q] > 0.0) sum += norm_[q] * lane_length(fi, fj, q);
@@ -331,7 +414,11 @@ void PlacementSolver::build_tables() {
         const double x = d / target - 1.0, x2 = x * x;
         return x2 * x2 * x2 * x2;  // (D/target − 1)^8: the largest deviation dominates
     };
-    const bool same_grid = t_.built_grid == t_.grid_id && t_.built_B == B_;
+    // A pass of one or two segments reads only the segments from frame 0 and those into N
+    // (its last layer is terminal-only, extend()): O(M) of the table, not O(M·B). Such
+    // tables serve no longer pass.
+    const bool ends_only = max_layers_ <= 2;
+    const bool same_grid = t_.built_grid == t_.grid_id && t_.built_B == B_ && (ends_only || !t_.built_ends_only);
     const bool d_valid = same_grid && t_.built_calibration == calibration_;
     const bool obj_valid = same_grid && t_.built_kind == kind && (!even || d_valid);
     if (d_valid && obj_valid) return;
@@ -348,7 +435,7 @@ void PlacementSolver::build_tables() {
     for (int i = 0; i + 1 < M_; ++i) {
         const int fi = t_.frame[static_cast<std::size_t>(i)];
         const int count = std::min(B_, M_ - 1 - i);
-        for (int t = 0; t < count; ++t) {
+        for (int t = ends_only && i > 0 ? M_ - 2 - i : 0; t < count; ++t) {
             const int j = i + t + 1, fj = t_.frame[static_cast<std::size_t>(j)];
             const std::size_t at = static_cast<std::size_t>(i) * B_ + t;
             if (!d_valid) {
@@ -358,23 +445,24 @@ void PlacementSolver::build_tables() {
             if (!obj_valid) t_.obj[at] = even ? static_cast<float>(even_cost(t_.ds[at])) : static_cast<float>(objective(fi, fj));
         }
     }
+    std::vector<std::uint64_t> keys;
     if (!d_valid)
         for (int j = 0; j < M_; ++j) {
             std::uint16_t* in = &t_.in[static_cast<std::size_t>(j) * B_];
             const int n_in = std::min(B_, j);
             std::iota(in, in + n_in, std::uint16_t{0});
-            const float* dj = &t_.d[static_cast<std::size_t>(j) * B_];
-            std::stable_sort(in, in + n_in, [dj](std::uint16_t a, std::uint16_t b) { return dj[a] < dj[b]; });
             std::uint16_t* out = &t_.out[static_cast<std::size_t>(j) * B_];
             const int n_out = std::min(B_, M_ - 1 - j);
             std::iota(out, out + n_out, std::uint16_t{0});
-            const float* sj = &t_.ds[static_cast<std::size_t>(j) * B_];
-            std::stable_sort(out, out + n_out, [sj](std::uint16_t a, std::uint16_t b) { return sj[a] < sj[b]; });
+            if (ends_only) continue;  // one reachable state per end, one successor per start
+            sort_offsets(&t_.d[static_cast<std::size_t>(j) * B_], in, n_in, keys);
+            sort_offsets(&t_.ds[static_cast<std::size_t>(j) * B_], out, n_out, keys);
         }
     t_.built_grid = t_.grid_id;
     t_.built_B = B_;
     t_.built_calibration = calibration_;
     t_.built_kind = kind;
+    t_.built_ends_only = ends_only;
 }
 
 bool PlacementSolver::begin(const SpacingRule& rule, int max_layers, double margin) {
@@ -433,8 +521,8 @@ void PlacementSolver::start(const SpacingRule& rule, int max_layers, double marg
     B_ = B;
     M_ = static_cast<int>(t_.frame.size());
     refined_ = false;
-    build_tables();
     max_layers_ = max_layers;
+    build_tables();
     const std::size_t MB = static_cast<std::size_t>(M_) * B_;
     cur_.assign(static_cast<std::size_t>(phases_) * MB, kInf);
     back_.assign(static_cast<std::size_t>(max_layers) + 1, {});
@@ -502,6 +590,7 @@ void PlacementSolver::extend(int layers) {
     const double inf = std::numeric_limits<double>::infinity();
     for (int m = layers_; m < layers; ++m) {
         next_.assign(static_cast<std::size_t>(phases_) * MB, kInf);
+        const bool last = m + 1 == max_layers_;
         std::vector<std::uint16_t>& back = back_[static_cast<std::size_t>(m) + 1];
         back.assign(static_cast<std::size_t>(phases_) * MB, 0);
         // One transition from the candidates of (phase `from`, end j): window [x·lo, x·hi] on
@@ -510,8 +599,10 @@ void PlacementSolver::extend(int layers) {
             const std::size_t n = cand_d_.size();
             std::size_t add = 0, head = 0, tail = 0;
             deque_.resize(n);
-            const std::uint16_t* out = &t_.out[static_cast<std::size_t>(j) * B_];
-            const int n_out = std::min(B_, M_ - 1 - j);
+            // The pass's last layer is read only by its terminal: the one successor (j, N).
+            const std::uint16_t into_end = static_cast<std::uint16_t>(M_ - 2 - j);
+            const std::uint16_t* out = last ? &into_end : &t_.out[static_cast<std::size_t>(j) * B_];
+            const int n_out = last ? (M_ - 2 - j < B_ ? 1 : 0) : std::min(B_, M_ - 1 - j);
             for (int r = 0; r < n_out; ++r) {
                 const int t = out[r], k = j + t + 1;
                 const std::size_t at = static_cast<std::size_t>(j) * B_ + t;

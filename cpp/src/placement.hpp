@@ -92,7 +92,6 @@ private:
     double surrogate(int fi, int fj) const;
     double lane_length(int fi, int fj, std::size_t lane) const;
     double objective(int fi, int fj) const;
-    double block_cost(int a, int b, int c) const;
     void build_tables();
     void record_terminal();
     void index_by_end();
@@ -108,8 +107,11 @@ private:
     std::vector<double> x_, y_;          // (N + 1) × lanes
     std::vector<double> weight_;         // Σ W_j of the lane's joints
     std::vector<double> multiplicity_;   // joints in the lane
-    // Prefix sums of the objective: S1 per lane and coordinate, S2 and |C|² per frame.
+    // Prefix sums of the objective: S1 per lane and coordinate, S2 and |C|² per frame; the
+    // positions times the lane's multiplicity, and per frame f their dot products with S1 at
+    // f (the frames before f) and at f + 1.
     std::vector<double> s1x_, s1y_, s2_, c2_;
+    std::vector<double> wx_, wy_, at_self_, at_next_;
     // Calibration: D̃ of a segment = Σ_lanes norm · its length in the model; the curve models
     // read a field per frame and lane (natural cubic: second derivatives; Catmull-Rom:
     // tangents per grid unit).
@@ -134,6 +136,7 @@ private:
         std::vector<float> d, ds, obj;
         std::vector<std::uint16_t> in, out;
         int grid_id = 0, built_grid = -1, built_B = 0, built_calibration = -1, built_kind = -1;
+        bool built_ends_only = false;
     };
     Tables t_, other_;
     int grid_ids_ = 0;
