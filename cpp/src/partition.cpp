@@ -77,6 +77,11 @@ constexpr double kEnumerated = 5000.0;
 // Window passes after a grid pass (each costs about one grid pass over n·(2w + 1) frames).
 constexpr int kRefineRounds = 4;
 
+// The states of a first, coarse attempt (solve_count, partition.hpp "Complexity"): 05_02's
+// 432-frame interval with 28 in-betweens, 5.4·10⁶ states at every frame and two passes there,
+// is solved on every second frame with its windows in a fifth of the time.
+constexpr double kQuickStates = 3e6;
+
 // Attempts (partition.hpp): the first pass; then, calibrated on the failed placement, once
 // more (twice for the natural cubic, whose model depends most on the placement), then with
 // larger margins. `curve`: recalibrate with the curve's own model (placement.cpp), else with
@@ -318,6 +323,18 @@ Solved solve_count(PlacementSolver& solver, JointCurves& curves, const std::vect
     }
 
     if (rule.kind == SpacingRule::Kind::Even) return solve_even(solver, curves, W, rule, n, even_tolerance);
+    // Coarse first: where a pass at every frame fits kStateBudget but not kQuickStates, the
+    // count is solved on the grid that fits the latter (with its window refinement); only if
+    // no placement passes there does every frame get its turn, before any relaxation.
+    int quick_passes = 0;
+    if (!use_pass && solver.coarser(kQuickStates, n + 1, phases) && solver.exact_at(n + 1, phases)) {
+        solver.set_state_budget(kQuickStates);
+        Solved quick = solve_count(solver, curves, W, rule, n, even_tolerance, false, false);
+        solver.set_state_budget(kStateBudget);
+        if (quick.meets && quick.count == n && quick.relaxation == Relaxation::None) return quick;
+        quick_passes = quick.passes;
+    }
+    out.passes = quick_passes;
     const bool spline = curves.curve() == CurveType::NaturalCubic;
     const Attempt* attempts = spline ? kSplineAttempts : kChordAttempts;
     const int n_attempts = spline ? static_cast<int>(std::size(kSplineAttempts)) : static_cast<int>(std::size(kChordAttempts));
@@ -356,7 +373,9 @@ Solved solve_count(PlacementSolver& solver, JointCurves& curves, const std::vect
         // around each refinement until it stops moving (each window pass is exact over its
         // windows, which hold the previous placement, so the objective never rises); a
         // refinement is kept when its exact D passes too.
-        const int window = solver.grid() - 1;
+        // The coarse first attempt's windows reach a whole grid step past the next knot (on
+        // 05_02's 432-frame interval: half the stepped-error gap to every frame's solution).
+        const int window = solver.state_budget() < kStateBudget ? 2 * solver.grid() - 1 : solver.grid() - 1;
         for (int round = 0; window > 0 && round < kRefineRounds; ++round) {
             if (!solver.refine(rule, last, margin_of(a), window)) break;
             ++out.passes;

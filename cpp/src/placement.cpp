@@ -31,13 +31,12 @@ namespace detail {
 namespace {
 
 // Budgets of one pass (spec §3.5: cost bounded whatever the interval): states are
-// layers × phases × candidates × band (2 bytes of backpointer each: 12 MB at most), table
-// entries candidates × band (12 bytes each: 18 MB at most). A pass that does not fit with
+// layers × phases × candidates × band (kStateBudget, placement.hpp, or the solver's own),
+// table entries candidates × band (12 bytes each: 18 MB at most). A pass that does not fit with
 // every frame a candidate takes every g-th frame, the smallest g that fits, and then refines
 // at every frame around that grid's solution; only where even that does not fit (hundreds of
 // in-betweens in one interval) are segments limited to a band of at least kBandFactor × the
 // mean segment.
-constexpr double kStateBudget = 6e6;
 constexpr double kTableBudget = 1.5e6;
 constexpr double kBandFactor = 8.0;
 constexpr int kMaxBand = (1 << 14) - 1;  // offsets take 14 bits of a backpointer, the phase 2
@@ -376,7 +375,11 @@ std::vector<int> PlacementSolver::path_quantiles(int n) const {
 }
 
 bool PlacementSolver::resolution(int max_layers, int phases, int& g, int& B) const {
-    const double per_layer = kStateBudget / (static_cast<double>(max_layers) * phases);
+    return resolution(state_budget_, max_layers, phases, g, B);
+}
+
+bool PlacementSolver::resolution(double state_budget, int max_layers, int phases, int& g, int& B) const {
+    const double per_layer = state_budget / (static_cast<double>(max_layers) * phases);
     for (int pass = 0; pass < 2; ++pass)
         for (g = 1;; ++g) {
             const int M = (N_ + g - 1) / g + 1;
@@ -397,6 +400,17 @@ bool PlacementSolver::resolution(int max_layers, int phases, int& g, int& B) con
 bool PlacementSolver::fits(int max_layers, int phases) const {
     int g = 1, B = 1;
     return max_layers >= 1 && resolution(max_layers, phases, g, B);
+}
+
+bool PlacementSolver::coarser(double state_budget, int max_layers, int phases) const {
+    int g = 1, B = 1, g_full = 1, B_full = 1;
+    return resolution(state_budget, max_layers, phases, g, B) &&
+           resolution(state_budget_, max_layers, phases, g_full, B_full) && (g != g_full || B != B_full);
+}
+
+bool PlacementSolver::exact_at(int max_layers, int phases) const {
+    int g = 1, B = 1;
+    return resolution(max_layers, phases, g, B) && g == 1 && B >= N_;
 }
 
 bool PlacementSolver::same_resolution(int max_layers) const {
@@ -491,7 +505,7 @@ bool PlacementSolver::refine(const SpacingRule& rule, const Placement& coarse, d
         frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
         const int M = static_cast<int>(frames.size());
         const int B = std::min(M - 1, 2 * (2 * w + 1));
-        if (static_cast<double>(layers) * phases * M * B > kStateBudget || static_cast<double>(M) * B > kTableBudget)
+        if (static_cast<double>(layers) * phases * M * B > state_budget_ || static_cast<double>(M) * B > kTableBudget)
             continue;
         start(rule, layers, margin, std::move(frames), B, 1, true);
         extend(layers);

@@ -15,6 +15,11 @@
 namespace monaca {
 namespace detail {
 
+/// Budget of one pass in states (layers × phases × candidates × band; 2 bytes each, so
+/// 12 MB at most): a pass that does not fit with every frame a candidate takes every g-th
+/// frame (PlacementSolver::begin).
+constexpr double kStateBudget = 6e6;
+
 /// What a placement must satisfy (spec §3.5).
 struct SpacingRule {
     enum class Kind {
@@ -68,6 +73,15 @@ public:
     bool refine(const SpacingRule& rule, const Placement& coarse, double margin, int window);
     /// Whether a pass of `max_layers` segments fits the budgets at all.
     bool fits(int max_layers, int phases) const;
+    /// The budget in states of the passes begun from now on (kStateBudget unless set).
+    void set_state_budget(double states) { state_budget_ = states; }
+    double state_budget() const { return state_budget_; }
+    /// Whether a pass of `max_layers` under `state_budget` would fit, and be coarser than
+    /// under the current budget.
+    bool coarser(double state_budget, int max_layers, int phases) const;
+    /// Whether a pass of `max_layers` under the current budget has every frame a candidate
+    /// and no band (exact over every placement).
+    bool exact_at(int max_layers, int phases) const;
     /// Whether a pass of `max_layers` would have the current pass's resolution.
     bool same_resolution(int max_layers) const;
     /// Computes the layers up to `layers` (≤ the pass's max_layers).
@@ -97,6 +111,7 @@ private:
     void index_by_end();
     bool allocation_ok(int m, int fj, int fk) const;
     bool resolution(int max_layers, int phases, int& g, int& B) const;
+    bool resolution(double state_budget, int max_layers, int phases, int& g, int& B) const;
     void start(const SpacingRule& rule, int max_layers, double margin, std::vector<int> frames, int B, int g,
                bool refining);
 
@@ -121,6 +136,7 @@ private:
     std::vector<double> fx_, fy_;
     int calibration_ = 0;                // bumps when the calibration changes
 
+    double state_budget_ = kStateBudget;
     // The pass.
     SpacingRule rule_;
     double margin_ = 0.0;

@@ -34,11 +34,19 @@
 //     lowered to the largest count that does (a held key is what an animator draws); the
 //     result records the requested count and why (Relaxation). n = 0 always passes.
 //   Complexity: with G candidate frames and segments of at most B frames, the tables cost
-//     O(G·B·J) and each pass O(n·G·B) time and O(n·G·B) memory (2 bytes a state). G = N + 1
-//     and B = N (exact over every placement) when n·N² ≤ 3·10⁷ and N² ≤ 2·10⁶; beyond, the
-//     band shrinks (never below 8, then 3, times the mean segment) and then candidates are
-//     every g-th frame, so one pass never exceeds those budgets. Every interval of the shared
-//     clips, at every count the pipeline asks, is solved exactly over every frame.
+//     O(G·B·J) and each pass O(n·G·B) time and O(n·G·B) memory (2 bytes a state). A count
+//     is solved exactly over every placement (G = N + 1, B = N) when its (n + 1)·N·(N + 1)
+//     states fit 3·10⁶ (the fast rule: three times as many states), e.g. N ≤ 321 frames with
+//     28 in-betweens, N ≤ 547 with 9. Up to 6·10⁶ states every frame still fits, but the
+//     first attempt takes every second frame and refines at every frame within three of its
+//     knots (exact over those windows), and every frame gets its turn only if no placement
+//     passes there. Beyond 6·10⁶, candidates are every g-th frame, the smallest g that fits,
+//     refined within g − 1 of the knots. Only where even a grid does not fit (hundreds of
+//     in-betweens in one interval) are segments limited to a band of at least 8 times the
+//     mean segment. Measured on the 119 intervals dumped from the shared clips with 2 or more
+//     in-betweens: the coarse first attempt changes 4 of them, their stepped error by 0–10%
+//     (the total by 0.05%, each still below even spacing's); 05_02's 432-frame interval with
+//     28 in-betweens takes a fifth of the time it takes at every frame.
 #pragma once
 
 #include "monaca/curves.hpp"
