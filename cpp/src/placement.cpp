@@ -23,6 +23,7 @@
 #include <emmintrin.h>
 #endif
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <unordered_map>
 
@@ -539,7 +540,8 @@ void PlacementSolver::start(const SpacingRule& rule, int max_layers, double marg
     build_tables();
     const std::size_t MB = static_cast<std::size_t>(M_) * B_;
     cur_.assign(static_cast<std::size_t>(phases_) * MB, kInf);
-    back_.assign(static_cast<std::size_t>(max_layers) + 1, {});
+    back_.clear();
+    back_.resize(static_cast<std::size_t>(max_layers) + 1);
     terminal_.assign(static_cast<std::size_t>(max_layers) + 1, Terminal{kInf, -1, -1});
     // Layer 1: the first segment (0, k).
     const bool fast = rule_.kind == SpacingRule::Kind::Fast;
@@ -605,8 +607,10 @@ void PlacementSolver::extend(int layers) {
     for (int m = layers_; m < layers; ++m) {
         next_.assign(static_cast<std::size_t>(phases_) * MB, kInf);
         const bool last = m + 1 == max_layers_;
-        std::vector<std::uint16_t>& back = back_[static_cast<std::size_t>(m) + 1];
-        back.assign(static_cast<std::size_t>(phases_) * MB, 0);
+        // Left uninitialized: a backpointer is read only where its state was reached.
+        std::unique_ptr<std::uint16_t[]>& back_layer = back_[static_cast<std::size_t>(m) + 1];
+        back_layer.reset(new std::uint16_t[static_cast<std::size_t>(phases_) * MB]);
+        std::uint16_t* back = back_layer.get();
         // One transition from the candidates of (phase `from`, end j): window [x·lo, x·hi] on
         // D̃(i, j) for x = D̃(j, k); `allowed(k, x)` filters the successors.
         auto transition = [&](int j, int from, int to, double lo_mul, double hi_mul, auto allowed) {

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace monaca {
@@ -160,7 +161,7 @@ private:
     bool refined_ = false;
     // Layer values (current and next), backpointers per layer, best terminal per layer.
     std::vector<float> cur_, next_, by_end_;
-    std::vector<std::vector<std::uint16_t>> back_;
+    std::vector<std::unique_ptr<std::uint16_t[]>> back_;
     struct Terminal {
         float value;
         int phase, offset;
