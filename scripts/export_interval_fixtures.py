@@ -36,6 +36,8 @@ def from_scaffolding(clip: str, start: int):
 
 
 def from_conversion(clip: str, index: int, **settings):
+    """One interval of a conversion. The fixtures made before issue 20 (extremes as key poses)
+    name keyposes__extremes=False, so that they stay the intervals their tests were written for."""
     r = monaca.convert(monaca.read_bvh(str(MOCAP / clip)), **settings)
     iv = r.schedule.intervals[index]
     return r.interval_projection(index), np.asarray(r.analysis["weights"][index]), (iv.start, iv.end)
@@ -66,20 +68,32 @@ def main() -> None:
     save("05_02_219_290", X, W, "cmu/cgspeed_mb/05_02.bvh [219, 290], main joints, one camera",
          "even spacing's D is jagged frame to frame (a 120 fps capture with a rate-halved look): one frame "
          "moves the spread from 0.3% to 30%", counts=[1, 2, 3])
-    X, W, span = from_conversion("cmu/cgspeed_mb/05_02.bvh", 0, keyposes=1, inbetweens=1)
+    X, W, span = from_conversion("cmu/cgspeed_mb/05_02.bvh", 0, keyposes=1, inbetweens=1, keyposes__extremes=False)
     main = sorted(set(int(v) for v in monaca.detect_roles(monaca.read_bvh(str(MOCAP / "cmu/cgspeed_mb/05_02.bvh")))
                       .as_dict().values()))
     save("05_02_long", X[:, main], W[main], f"cmu/cgspeed_mb/05_02.bvh {list(span)} with --keyposes 1, the "
          "pipeline's camera, the 14 main joints",
          "892 frames with 40 in-betweens (the issue's cost cliff): beyond the exact programme's budget, so a "
          "grid and window passes", counts=[40])
-    X, W, span = from_conversion("cmu/cgspeed_mb/05_13.bvh", 7)
+    X, W, span = from_conversion("cmu/cgspeed_mb/05_13.bvh", 7, keyposes__extremes=False)
     save("05_13_fast_even", X, W, f"cmu/cgspeed_mb/05_13.bvh {list(span)}, the pipeline's camera, every joint",
          "detected fast, but its speed is even: no span around k_h carries half of D with its 8 in-betweens, "
          "so the fast rule is not applied", counts=[8])
-    X, W, span = from_conversion("cmu/iclone_cc/006_14.bvh", 6)  # [308, 409], fast
+    X, W, span = from_conversion("cmu/iclone_cc/006_14.bvh", 6, keyposes__extremes=False)  # [308, 409], fast
     save("006_14_shot", X, W, f"cmu/iclone_cc/006_14.bvh {list(span)}, the pipeline's camera, every joint",
          "the basketball shot: a fast interval whose omission and obake apply", counts=[4, 6])
+    # Since issue 20 the extremes join the key poses: --keyposes 1 --inbetweens 40 gives five
+    # intervals, the first 432 frames long with 28 in-betweens (the slots' limit) and the fourth fast.
+    X, W, span = from_conversion("cmu/cgspeed_mb/05_02.bvh", 0, keyposes=1, inbetweens=40)
+    save("05_02_432", X, W, f"cmu/cgspeed_mb/05_02.bvh {list(span)} with --keyposes 1 --inbetweens 40, the "
+         "pipeline's camera, every joint",
+         "432 frames with 28 in-betweens: every frame fits the pass budget, but above the coarse first "
+         "attempt's 3e6 states, so every second frame and windows first", counts=[28])
+    X, W, span = from_conversion("cmu/cgspeed_mb/05_02.bvh", 3, keyposes=1, inbetweens=40)
+    save("05_02_fast_260", X, W, f"cmu/cgspeed_mb/05_02.bvh {list(span)} with --keyposes 1 --inbetweens 40, "
+         "the pipeline's camera, every joint",
+         "a fast interval of 260 frames with 15 in-betweens: the fast rule's three phases put it above the "
+         "coarse first attempt's states too", counts=[15])
     (OUT / "README.json").write_text(json.dumps({"made_by": "scripts/export_interval_fixtures.py",
                                                  "units": "H (the character height)", "cases": cases}, indent=2)
                                      + "\n")

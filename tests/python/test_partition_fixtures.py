@@ -133,3 +133,34 @@ def test_fast_rule_declines_an_even_motion():
     X, W = load("05_13_fast_even")
     r = apply_fast_motion(X, 8, weights=W)
     assert not r.applied and not r.conditions
+
+
+def test_coarse_first_attempt_on_a_long_interval_that_fits_every_frame():
+    """05_02 [1, 433], 28 in-betweens (--keyposes 1 --inbetweens 40 with the extremes): every
+    frame would fit the pass budget, but with 5.4e6 states it is above the coarse first
+    attempt's 3e6 (partition.hpp "Complexity"), so every second frame and windows come first.
+    The result meets the conditions on the exact D at the count asked, and stays far more
+    faithful than even downsampling (measured: 0.75 of its stepped error)."""
+    from monaca import baselines
+
+    X, W = load("05_02_432")
+    N = len(X) - 1
+    r = P.partition_tsume(X, 28, weights=W)
+    assert r.grid == 2 and r.relaxation == "none" and r.count == 28 and tsume_ok(r)
+    np.testing.assert_array_equal(r.distances, P.segment_distances(X, r.frames, "catmull_rom", W))
+    ds = [0, *np.asarray(baselines.downsample_frames(0, N, 28)).tolist(), N]
+    assert r.stepped_error < 0.85 * P.measure_inbetweens(X, ds, weights=W).stepped_error
+
+
+def test_fast_rule_on_the_coarse_first_attempt():
+    """05_02 [653, 913], fast, 15 in-betweens: the fast rule's three phases put it above the
+    coarse first attempt's states too; the rule still applies at the count asked, its span
+    around k_h carrying more than half of D."""
+    from monaca.fast_motion import apply_fast_motion
+
+    X, W = load("05_02_fast_260")
+    kh = CASES["05_02_fast_260"]["fastest_frame"]
+    r = apply_fast_motion(X, 15, weights=W)
+    assert r.applied and r.conditions and r.count == 15 and r.relaxation == "none"
+    a, b = r.omitted
+    assert a < kh <= b and r.omitted_share > 0.5
