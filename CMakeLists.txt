@@ -51,6 +51,9 @@ if(MONACA_BUILD_PYTHON)
   file(GLOB MONACA_BINDINGS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bindings/*.cpp)
   pybind11_add_module(_core MODULE ${MONACA_BINDINGS})
   target_link_libraries(_core PRIVATE monaca)
+  # The bindings are built in-tree with the core and share one of its private helpers
+  # (cpp/src/huge_pages.hpp); installed consumers never see cpp/src.
+  target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp/src)
   install(TARGETS _core DESTINATION monaca COMPONENT python)
 endif()
 

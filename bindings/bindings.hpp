@@ -4,8 +4,9 @@
 #include "monaca/defects.hpp"
 #include "monaca/error.hpp"
 #include "monaca/extremes.hpp"
-#include "monaca/huge_pages.hpp"
 #include "monaca/types.hpp"
+
+#include "huge_pages.hpp"  // private to the core (cpp/src): CMakeLists.txt gives _core its path
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -73,7 +74,7 @@ Arr frames_joints_from_numpy(const py::handle& obj, int k, const char* what) {
         throw monaca::SettingsError(
             what, "expected shape (frames, joints, " + std::to_string(k) + "), got ndim " +
                       std::to_string(arr.ndim()));
-    // Copy-constructed from the buffer in one pass, on huge pages (monaca/huge_pages.hpp):
+    // Copy-constructed from the buffer in one pass, on huge pages (cpp/src/huge_pages.hpp):
     // sizing the vector first would zero-fill it and then overwrite it, two passes over (at
     // 100,000 frames) 53 MB of fresh memory.
     using T = typename decltype(std::declval<Arr&>().data)::value_type;
@@ -85,7 +86,7 @@ Arr frames_joints_from_numpy(const py::handle& obj, int k, const char* what) {
         throw std::logic_error("frames_joints_from_numpy: element size mismatch");
     const T* first = reinterpret_cast<const T*>(arr.data());
     const auto n = static_cast<std::size_t>(arr.shape(0) * arr.shape(1));
-    monaca::reserve_huge(out.data, n);
+    monaca::detail::reserve_huge(out.data, n);
     out.data.assign(first, first + n);
     return out;
 }

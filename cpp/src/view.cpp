@@ -3,8 +3,8 @@
 #include "monaca/view.hpp"
 
 #include "monaca/error.hpp"
+#include "huge_pages.hpp"
 #include "parallel.hpp"
-#include "monaca/huge_pages.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -1078,7 +1078,7 @@ Positions2D project(const Positions& world, const Camera& camera, double height)
     Positions2D out;
     out.num_frames = world.num_frames;
     out.num_joints = world.num_joints;
-    reserve_huge(out.data, world.data.size());
+    detail::reserve_huge(out.data, world.data.size());
     double depth = 0.0;
     Vec2 q;
     for (int f = 0; f < world.num_frames; ++f)

@@ -1,11 +1,20 @@
 # ctest step: install the library into a private prefix, then configure, build and run the
 # consumer project against it with find_package(monaca CONFIG REQUIRED).
 set(prefix ${BUILD_DIR}/prefix)
+file(REMOVE_RECURSE ${prefix})  # a fresh prefix: a header an earlier build installed must not linger
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD_DIR}/.. --prefix ${prefix} --component devel
                 RESULT_VARIABLE r)
 if(r)
   message(FATAL_ERROR "install failed")
 endif()
+# The core's private headers (cpp/src: parallel.hpp, huge_pages.hpp, int128.hpp …) stay out
+# of the installed package.
+file(GLOB private_headers RELATIVE ${SOURCE_DIR}/cpp/src ${SOURCE_DIR}/cpp/src/*.hpp)
+foreach(h ${private_headers})
+  if(EXISTS ${prefix}/include/monaca/${h})
+    message(FATAL_ERROR "the private header cpp/src/${h} was installed as include/monaca/${h}")
+  endif()
+endforeach()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR}/tests/consumer -B ${BUILD_DIR}/build -G ${GENERATOR}
                         -DCMAKE_PREFIX_PATH=${prefix} -DMONACA_EXAMPLES_DIR=${SOURCE_DIR}/examples
                 RESULT_VARIABLE r)

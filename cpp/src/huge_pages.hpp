@@ -1,4 +1,5 @@
-// Large fresh buffers backed by transparent huge pages where Linux offers them.
+// Large fresh buffers backed by transparent huge pages where Linux offers them: a helper for
+// the core's own use and the in-tree bindings', not installed (no public header includes it).
 //
 // Why (issue 3, the 100,000-frame benchmark): a buffer above glibc's mmap threshold (32 MB at
 // most) is fresh memory on every call, and the kernel faults it in 4 KB at a time; at 100,000
@@ -18,6 +19,7 @@
 #endif
 
 namespace monaca {
+namespace detail {
 
 /// Reserves room for `n` elements in the empty vector `v` (nothing constructed, nothing
 /// touched) and, for 4 MB or more on Linux, advises the kernel to back it with huge pages.
@@ -37,4 +39,5 @@ void reserve_huge(std::vector<T>& v, std::size_t n) {
 #endif
 }
 
+}  // namespace detail
 }  // namespace monaca
