@@ -4,6 +4,7 @@
 
 #include "monaca/error.hpp"
 #include "huge_pages.hpp"
+#include "int128.hpp"
 #include "parallel.hpp"
 
 #include <algorithm>
@@ -369,58 +370,7 @@ double folded_angle(const Vec2& folded) {
 
 // Exact sums: integer addition is associative, so a half-plane sum is the same whatever
 // runs it is assembled from (view.hpp: bit for bit across merges and searches).
-#if defined(__SIZEOF_INT128__) && !defined(MONACA_PORTABLE_INT128)
-__extension__ typedef __int128 i128;
-#else
-// Compilers without a 128-bit integer (MSVC): two's complement in two words, with the few
-// operations the sums need. The conversion to double rounds once, as the built-in type's
-// does, so the scores (and views) are the same on every compiler.
-struct i128 {
-    std::uint64_t lo = 0;
-    std::int64_t hi = 0;
-    i128() = default;
-    i128(std::int64_t v) : lo(static_cast<std::uint64_t>(v)), hi(v < 0 ? -1 : 0) {}  // NOLINT: implicit, as an integer
-    friend i128 operator+(i128 a, i128 b) {
-        i128 r;
-        r.lo = a.lo + b.lo;
-        r.hi = static_cast<std::int64_t>(static_cast<std::uint64_t>(a.hi) + static_cast<std::uint64_t>(b.hi) +
-                                         (r.lo < a.lo ? 1u : 0u));
-        return r;
-    }
-    friend i128 operator-(i128 a, i128 b) {
-        i128 r;
-        r.lo = a.lo - b.lo;
-        r.hi = static_cast<std::int64_t>(static_cast<std::uint64_t>(a.hi) - static_cast<std::uint64_t>(b.hi) -
-                                         (a.lo < b.lo ? 1u : 0u));
-        return r;
-    }
-    i128& operator+=(i128 b) { return *this = *this + b; }
-    i128& operator-=(i128 b) { return *this = *this - b; }
-    explicit operator double() const {
-        const bool negative = hi < 0;
-        std::uint64_t h = static_cast<std::uint64_t>(hi), l = lo;
-        if (negative) {  // magnitude: −x = ~x + 1
-            h = ~h;
-            l = ~l + 1;
-            if (l == 0) ++h;
-        }
-        double m;
-        if (h == 0) {
-            m = static_cast<double>(l);
-        } else {
-            // The top 64 bits with a sticky bit for the rest: one rounding, at bit 11 of 64.
-            int shift = 64;
-            while ((h >> 63) == 0) {
-                h = (h << 1) | (l >> 63);
-                l <<= 1;
-                --shift;
-            }
-            m = std::ldexp(static_cast<double>(h | (l != 0 ? 1u : 0u)), shift);
-        }
-        return negative ? -m : m;
-    }
-};
-#endif
+using i128 = detail::Int128;
 
 // Each term is at most 2^60 units and a clip has fewer than 2^31 frames, so sums of
 // terms and of their lengths stay below 2^92: far inside 128 bits.

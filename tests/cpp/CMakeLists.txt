@@ -1,9 +1,11 @@
 find_package(doctest CONFIG REQUIRED)
-# One test file per public header; all linked into one runner, registered per file so
+# One test file per public header (and test_int128.cpp for a private one); all linked into one runner, registered per file so
 # ctest reports each area separately.
 file(GLOB MONACA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(monaca_tests main.cpp ${MONACA_TEST_SOURCES})
 target_link_libraries(monaca_tests PRIVATE monaca doctest::doctest)
+# test_int128.cpp checks a private header of the core (cpp/src/int128.hpp).
+target_include_directories(monaca_tests PRIVATE ${CMAKE_SOURCE_DIR}/cpp/src)
 target_compile_definitions(monaca_tests PRIVATE
   MONACA_SHARED_MOCAP="${CMAKE_SOURCE_DIR}/../shared/mocap")
 foreach(src ${MONACA_TEST_SOURCES})

@@ -8,7 +8,9 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 using namespace monaca;
@@ -419,6 +421,61 @@ TEST_CASE("Eq. (1): a range merged from many pieces equals the range built at on
         }
     }
     CHECK(grown.frames() == FrameRange{0, F - 1});
+}
+
+// A clip from raw 64-bit draws (no std:: distribution, whose output is the library's own)
+// at a given scale, so that its poses are the same wherever the test runs.
+static Positions portable_clip(int frames, std::uint64_t seed, double scale) {
+    std::mt19937_64 rng(seed);
+    const auto u = [&] { return std::ldexp(static_cast<double>(rng() >> 11), -52) - 1.0; };  // [-1, 1)
+    Positions p(frames, kNumRoles);
+    for (int j = 0; j < kNumRoles; ++j) p.at(0, j) = scale * Vec3(u(), 1.0 + u(), u());
+    for (int f = 1; f < frames; ++f)
+        for (int j = 0; j < kNumRoles; ++j) p.at(f, j) = p.at(f - 1, j) + 0.08 * scale * Vec3(u(), u(), u());
+    return p;
+}
+
+TEST_CASE("Eq. (1): the views are the same with either 128-bit integer") {
+    // The winners' frames on clips of three scales (the fixed-point unit follows the clip's
+    // largest component), speeds with still stretches and a clip of repeated poses (exact
+    // ties), recorded from the build with the compiler's __int128. scripts/sanitize.sh builds
+    // with the portable one (MONACA_SCALAR), so CI checks that both give these same views;
+    // test_int128.cpp checks the arithmetic itself. A change to view.cpp that moves a winner
+    // on purpose updates the list from the default build.
+    const RoleMap roles = one_joint_per_role();
+    std::vector<int> winners;
+    for (const double scale : {1e-4, 1.0, 3e5}) {
+        for (const std::uint64_t seed : {11u, 12u}) {
+            Positions p = portable_clip(600, seed * 7 + static_cast<std::uint64_t>(scale), scale);
+            if (seed == 12u)  // 60-frame poses repeated: every candidate recurs ten times
+                for (int f = 60; f < 600; ++f)
+                    for (int j = 0; j < kNumRoles; ++j) p.at(f, j) = p.at(f % 60, j);
+            const ViewAnalysis a = analyse_views(p, roles);
+            std::mt19937_64 rng(seed);
+            std::vector<double> speed(600);
+            for (double& s : speed) s = std::ldexp(static_cast<double>(rng() >> 11), -52);
+            if (seed == 12u)  // and their speeds: equal scores
+                for (int f = 60; f < 600; ++f) speed[static_cast<std::size_t>(f)] = speed[static_cast<std::size_t>(f % 60)];
+            for (int k = 200; k < 260; ++k) speed[static_cast<std::size_t>(k)] = 0.0;
+            const auto clip = RangeView::clip(a, speed);
+            for (FrameRange r : {FrameRange{0, 599}, FrameRange{0, 59}, FrameRange{37, 211},
+                                 FrameRange{200, 259}, FrameRange{205, 300}, FrameRange{400, 401},
+                                 FrameRange{123, 517}}) {
+                const Vec3 v = RangeView(clip, r).best_view();
+                int frame = -1;
+                for (int k = r.first; k <= r.last && frame < 0; ++k)
+                    if (glm::length(v - a.candidates[static_cast<std::size_t>(k)]) == 0.0) frame = k;
+                winners.push_back(frame);
+            }
+        }
+    }
+    const std::vector<int> expected = {454, 38, 135, 256, 284, 401, 398, 24,  24,  84,  259, 205, 400, 144,
+                                       350, 23, 98,  202, 293, 401, 444, 44,  44,  44,  224, 227, 400, 164,
+                                       278, 16, 185, 254, 228, 401, 359, 25,  25,  85,  205, 207, 400, 145};
+    std::string got;
+    for (int w : winners) got += std::to_string(w) + ", ";
+    CAPTURE(got);
+    CHECK(winners == expected);
 }
 
 TEST_CASE("Eq. (1): candidates are horizontal; a near-vertical normal falls back to the face") {
