@@ -123,7 +123,7 @@ TEST_CASE("int128: random sums and differences have the bits and the double of _
     const auto draw = [&]() {
         const int top = static_cast<int>(rng() % 126);  // the magnitude's bit length
         std::uint64_t lo = rng(), hi = rng();
-        if (top < 64) {
+        if (top <= 64) {
             lo = top == 0 ? 0 : lo >> (64 - top);
             hi = 0;
         } else {
