@@ -30,11 +30,11 @@ std::vector<double> doubles_1d(const py::handle& obj, const char* what) {
     return std::vector<double>(arr.data(), arr.data() + arr.size());
 }
 
-py::array_t<double> to_array(const std::vector<double>& v) {
+monaca_py::Array<double, 0> to_array(const std::vector<double>& v) {
     return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data());
 }
 
-py::array_t<int> to_array(const std::vector<int>& v) {
+monaca_py::Array<int, 0> to_array(const std::vector<int>& v) {
     return py::array_t<int>(static_cast<py::ssize_t>(v.size()), v.data());
 }
 
@@ -73,8 +73,8 @@ KeyposeSettings keypose_settings(const py::dict& in) {
     return s;
 }
 
-py::dict keypose_dict(const KeyposeSettings& s) {
-    py::dict d;
+monaca_py::AnyDict keypose_dict(const KeyposeSettings& s) {
+    monaca_py::AnyDict d;
     d["filter_sigma"] = s.filter_sigma;
     d["window"] = s.window;
     d["min_separation"] = s.min_separation;
@@ -100,8 +100,8 @@ ContactSettings contact_settings(const py::dict& in) {
     return s;
 }
 
-py::dict contact_dict(const ContactSettings& s) {
-    py::dict d;
+monaca_py::AnyDict contact_dict(const ContactSettings& s) {
+    monaca_py::AnyDict d;
     d["speed_threshold"] = s.speed_threshold;
     d["height_tolerance"] = s.height_tolerance;
     d["low_percentile"] = s.low_percentile;
@@ -111,8 +111,8 @@ py::dict contact_dict(const ContactSettings& s) {
     return d;
 }
 
-py::dict tpose_dict(const TposeCheck& c) {
-    py::dict d;
+monaca_py::AnyDict tpose_dict(const TposeCheck& c) {
+    monaca_py::AnyDict d;
     d["first_usable_frame"] = c.first_usable_frame;
     d["spike"] = c.spike;
     d["reference"] = c.reference;
@@ -122,8 +122,8 @@ py::dict tpose_dict(const TposeCheck& c) {
     return d;
 }
 
-py::dict keypose_result(const KeyposeResult& r) {
-    py::dict d;
+monaca_py::AnyDict keypose_result(const KeyposeResult& r) {
+    monaca_py::AnyDict d;
     d["keyposes"] = to_array(r.keyposes);
     d["automatic"] = to_array(r.automatic);
     d["fixed"] = to_array(r.fixed);
@@ -137,7 +137,7 @@ py::dict keypose_result(const KeyposeResult& r) {
         relative.push_back(c.relative_strength);
         selected.push_back(c.selected ? 1 : 0);
     }
-    py::dict c;
+    monaca_py::AnyDict c;
     c["frame"] = to_array(frame);
     c["strength"] = to_array(strength);
     c["relative_strength"] = to_array(relative);
@@ -162,14 +162,14 @@ void bind_analysis(py::module_& m) {
     m.def("contact_settings_defaults", [] { return contact_dict(ContactSettings{}); });
     m.def(
         "validate_keypose_settings",
-        [](const py::dict& d) { keypose_settings(d).validate(); }, py::arg("settings"));
+        [](const monaca_py::AnyDict& d) { keypose_settings(d).validate(); }, py::arg("settings"));
     m.def(
         "validate_contact_settings",
-        [](const py::dict& d) { contact_settings(d).validate(); }, py::arg("settings"));
+        [](const monaca_py::AnyDict& d) { contact_settings(d).validate(); }, py::arg("settings"));
 
     m.def(
         "joint_displacements",
-        [](const py::object& positions) {
+        [](const monaca_py::Positions2Dor3DArg& positions) -> monaca_py::Array<double, 0, 0> {
             JointScalars d;
             if (positions_dim(positions) == 3) {
                 const auto arg = monaca_py::frames_joints_arg<Positions>(positions, 3, "positions");
@@ -191,7 +191,7 @@ void bind_analysis(py::module_& m) {
 
     m.def(
         "speed_distribution",
-        [](const py::object& positions, double fps) {
+        [](const monaca_py::Positions2Dor3DArg& positions, double fps) {
             std::vector<double> s;
             if (positions_dim(positions) == 3) {
                 const auto arg = monaca_py::frames_joints_arg<Positions>(positions, 3, "positions");
@@ -210,7 +210,7 @@ void bind_analysis(py::module_& m) {
 
     m.def(
         "gaussian_lowpass",
-        [](const py::object& signal, double sigma, double fps, const std::string& edge) {
+        [](const monaca_py::FramesArg& signal, double sigma, double fps, const std::string& edge) {
             const std::vector<double> x = doubles_1d(signal, "signal");
             const EdgeMode e = edge_from_string(edge, "edge");
             std::vector<double> y;
@@ -224,7 +224,7 @@ void bind_analysis(py::module_& m) {
 
     m.def(
         "detect_tpose_frame",
-        [](const py::object& speed, bool enabled, double ratio) {
+        [](const monaca_py::FramesArg& speed, bool enabled, double ratio) {
             TposeGuardSettings s;
             s.enabled = enabled;
             s.ratio = ratio;
@@ -234,7 +234,7 @@ void bind_analysis(py::module_& m) {
 
     m.def(
         "select_keyposes",
-        [](const py::object& positions, double fps, const py::dict& settings,
+        [](const monaca_py::PositionsArg& positions, double fps, const monaca_py::AnyDict& settings,
            const std::vector<int>& fixed) {
             const KeyposeSettings s = keypose_settings(settings);
             const auto arg = monaca_py::frames_joints_arg<Positions>(positions, 3, "positions");
@@ -251,7 +251,7 @@ void bind_analysis(py::module_& m) {
 
     m.def(
         "select_keyposes_from_speed",
-        [](const py::object& speed, double fps, const py::dict& settings,
+        [](const monaca_py::FramesArg& speed, double fps, const monaca_py::AnyDict& settings,
            const std::vector<int>& fixed) {
             const KeyposeSettings s = keypose_settings(settings);
             const std::vector<double> v = doubles_1d(speed, "speed");
@@ -267,8 +267,8 @@ void bind_analysis(py::module_& m) {
 
     m.def(
         "foot_contacts",
-        [](const py::object& positions, double fps, double height, const std::vector<int>& feet,
-           const py::dict& settings, int first_usable_frame) {
+        [](const monaca_py::PositionsArg& positions, double fps, double height, const std::vector<int>& feet,
+           const monaca_py::AnyDict& settings, int first_usable_frame) {
             const ContactSettings s = contact_settings(settings);
             const auto arg = monaca_py::frames_joints_arg<Positions>(positions, 3, "positions");
             const Positions& p = arg.get();
@@ -277,11 +277,11 @@ void bind_analysis(py::module_& m) {
                 py::gil_scoped_release release;
                 r = foot_contacts(p, fps, height, feet, s, first_usable_frame);
             }
-            py::list out;
+            monaca_py::DictList out;
             for (const FootContacts& c : r) {
-                py::dict d;
+                monaca_py::AnyDict d;
                 d["joint"] = c.joint;
-                py::list spans;
+                monaca_py::SpanList spans;
                 for (const FrameRange& f : c.spans) spans.append(py::make_tuple(f.first, f.last));
                 d["spans"] = spans;
                 d["ground_level"] = c.ground_level;
@@ -296,7 +296,7 @@ void bind_analysis(py::module_& m) {
     m.def(
         "contact_spans",
         [](const std::vector<bool>& flags, int max_gap_frames, int min_frames) {
-            py::list spans;
+            monaca_py::SpanList spans;
             for (const FrameRange& f : contact_spans(flags, max_gap_frames, min_frames))
                 spans.append(py::make_tuple(f.first, f.last));
             return spans;

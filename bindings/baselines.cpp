@@ -35,11 +35,11 @@ RobertsOptions roberts_options(const std::string& error, double time_scale, cons
     return o;
 }
 
-py::array_t<int> ints_to_numpy(const std::vector<int>& v) {
+monaca_py::Array<int, 0> ints_to_numpy(const std::vector<int>& v) {
     return py::array_t<int>(static_cast<py::ssize_t>(v.size()), v.data());
 }
 
-py::tuple selection_to_python(const BaselineSelection& s) {
+py::typing::Tuple<monaca_py::Array<int, 0>, py::float_> selection_to_python(const BaselineSelection& s) {
     return py::make_tuple(ints_to_numpy(s.frames), s.objective);
 }
 
@@ -52,16 +52,16 @@ void bind_baselines(py::module_& m) {
         return ints_to_numpy(downsample_frames(first, last, count));
     }, py::arg("first"), py::arg("last"), py::arg("count"));
 
-    m.def("morishima_pose_distance", [](const py::object& poses, int a, int b) {
+    m.def("morishima_pose_distance", [](const monaca_py::PosesArg& poses, int a, int b) {
         const auto [arr, view] = poses_from_numpy(poses, "poses");
         return morishima_pose_distance(view, a, b);
     }, py::arg("poses"), py::arg("a"), py::arg("b"));
-    m.def("morishima_objective", [](const py::object& poses, const std::vector<int>& frames) {
+    m.def("morishima_objective", [](const monaca_py::PosesArg& poses, const std::vector<int>& frames) {
         const auto [arr, view] = poses_from_numpy(poses, "poses");
         py::gil_scoped_release release;
         return morishima_objective(view, frames);
     }, py::arg("poses"), py::arg("frames"));
-    m.def("morishima_inbetweens", [](const py::object& poses, int first, int last, int count) {
+    m.def("morishima_inbetweens", [](const monaca_py::PosesArg& poses, int first, int last, int count) {
         const auto [arr, view] = poses_from_numpy(poses, "poses");
         BaselineSelection s;
         {
@@ -72,7 +72,7 @@ void bind_baselines(py::module_& m) {
     }, py::arg("poses"), py::arg("first"), py::arg("last"), py::arg("count"),
        "-> (frames incl. both ends, sum of pose distances)");
 
-    m.def("roberts_segment_error", [](const py::object& points, int i, int j,
+    m.def("roberts_segment_error", [](const monaca_py::PosesArg& points, int i, int j,
                                       const std::string& error, double time_scale) {
         const auto [arr, view] = poses_from_numpy(points, "points");
         const RobertsOptions o = roberts_options(error, time_scale);
@@ -80,15 +80,16 @@ void bind_baselines(py::module_& m) {
         return roberts_segment_error(view, i, j, o);
     }, py::arg("points"), py::arg("i"), py::arg("j"), py::arg("error") = "max",
        py::arg("time_scale") = 1.0);
-    m.def("roberts_selection_error", [](const py::object& points, const std::vector<int>& frames,
+    m.def("roberts_selection_error", [](const monaca_py::PosesArg& points, const std::vector<int>& frames,
                                         const std::string& error, double time_scale) {
         const auto [arr, view] = poses_from_numpy(points, "points");
         const RobertsOptions o = roberts_options(error, time_scale);
         py::gil_scoped_release release;
         return roberts_selection_error(view, frames, o);
     }, py::arg("points"), py::arg("frames"), py::arg("error") = "max", py::arg("time_scale") = 1.0);
-    m.def("roberts_error_table", [](const py::object& points, int first, int last,
-                                    const std::string& error, double time_scale, const std::string& table) {
+    m.def("roberts_error_table", [](const monaca_py::PosesArg& points, int first, int last,
+                                    const std::string& error, double time_scale, const std::string& table)
+                                    -> monaca_py::Array<double, 0, 0> {
         const auto [arr, view] = poses_from_numpy(points, "points");
         const RobertsOptions o = roberts_options(error, time_scale, table);
         std::vector<double> t;
@@ -102,7 +103,7 @@ void bind_baselines(py::module_& m) {
         return out;
     }, py::arg("points"), py::arg("first"), py::arg("last"), py::arg("error") = "max",
        py::arg("time_scale") = 1.0, py::arg("table") = "gram");
-    m.def("roberts_inbetweens", [](const py::object& points, int first, int last, int count,
+    m.def("roberts_inbetweens", [](const monaca_py::PosesArg& points, int first, int last, int count,
                                    const std::string& error, double time_scale, const std::string& table) {
         const auto [arr, view] = poses_from_numpy(points, "points");
         const RobertsOptions o = roberts_options(error, time_scale, table);
@@ -115,7 +116,7 @@ void bind_baselines(py::module_& m) {
     }, py::arg("points"), py::arg("first"), py::arg("last"), py::arg("count"),
        py::arg("error") = "max", py::arg("time_scale") = 1.0, py::arg("table") = "gram",
        "-> (frames incl. both ends, selection error)");
-    m.def("roberts_keyframes", [](const py::object& points, int num_keyframes,
+    m.def("roberts_keyframes", [](const monaca_py::PosesArg& points, int num_keyframes,
                                   const std::string& error, double time_scale) {
         const auto [arr, view] = poses_from_numpy(points, "points");
         const RobertsOptions o = roberts_options(error, time_scale);

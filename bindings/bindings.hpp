@@ -6,6 +6,8 @@
 #include "monaca/extremes.hpp"
 #include "monaca/types.hpp"
 
+#include "stub_types.hpp"
+
 #include "huge_pages.hpp"  // private to the core (cpp/src): CMakeLists.txt gives _core its path
 
 #include <pybind11/numpy.h>

@@ -37,7 +37,7 @@ std::vector<glm::vec<D, double>> points_from_numpy(const py::handle& obj) {
 }
 
 template <int D>
-py::array points_to_numpy(const std::vector<glm::vec<D, double>>& v) {
+monaca_py::Array<double, 0, D> points_to_numpy(const std::vector<glm::vec<D, double>>& v) {
     py::array_t<double> out({static_cast<py::ssize_t>(v.size()), static_cast<py::ssize_t>(D)});
     std::memcpy(out.mutable_data(), reinterpret_cast<const double*>(v.data()),
                 sizeof(double) * D * v.size());
@@ -45,7 +45,7 @@ py::array points_to_numpy(const std::vector<glm::vec<D, double>>& v) {
 }
 
 template <class F>
-py::array per_time(const std::vector<double>& ts, F&& f) {
+monaca_py::Array<double, 0> per_time(const std::vector<double>& ts, F&& f) {
     py::array_t<double> out(static_cast<py::ssize_t>(ts.size()));
     double* w = out.mutable_data();
     {
@@ -58,15 +58,17 @@ py::array per_time(const std::vector<double>& ts, F&& f) {
 template <int D>
 void bind_curve(py::module_& m, const char* name) {
     using C = Curve<D>;
+    using PointsArg =
+        monaca_py::ArrayLike<std::conditional_t<D == 2, monaca_py::ShapePoints2, monaca_py::ShapePoints3>>;
     py::class_<C>(m, name, "A curve through points at strictly increasing knots (frames).")
-        .def(py::init([](const std::string& kind, const py::object& knots,
-                         const py::object& points) {
+        .def(py::init([](const std::string& kind, const monaca_py::ValuesArg& knots,
+                         const PointsArg& points) {
                  return C(curve_type_from_string(kind, "kind"), doubles_1d(knots, "knots"),
                           points_from_numpy<D>(points));
              }),
              py::arg("kind"), py::arg("knots"), py::arg("points"))
         .def_property_readonly("kind", [](const C& c) { return std::string(to_string(c.type())); })
-        .def_property_readonly("knots", [](const C& c) {
+        .def_property_readonly("knots", [](const C& c) -> monaca_py::Array<double, 0> {
             return py::array_t<double>(static_cast<py::ssize_t>(c.knots().size()),
                                        c.knots().data());
         })
@@ -75,7 +77,7 @@ void bind_curve(py::module_& m, const char* name) {
         .def_property_readonly("t_min", &C::t_min)
         .def_property_readonly("t_max", &C::t_max)
         .def("evaluate",
-             [](const C& c, const py::object& ts, int order) {
+             [](const C& c, const monaca_py::ValuesArg& ts, int order) {
                  const std::vector<double> t = doubles_1d(ts, "t");
                  std::vector<typename C::Point> p;
                  {
@@ -86,19 +88,19 @@ void bind_curve(py::module_& m, const char* name) {
              },
              py::arg("t"), py::arg("order") = 0, "(n,) frame times -> (n, D) values.")
         .def("speed",
-             [](const C& c, const py::object& ts) {
+             [](const C& c, const monaca_py::ValuesArg& ts) {
                  return per_time(doubles_1d(ts, "t"), [&c](double t) { return c.speed(t); });
              },
              py::arg("t"))
         .def("curvature",
-             [](const C& c, const py::object& ts) {
+             [](const C& c, const monaca_py::ValuesArg& ts) {
                  return per_time(doubles_1d(ts, "t"), [&c](double t) { return c.curvature(t); });
              },
              py::arg("t"))
         .def("segment_length", &C::segment_length, py::arg("segment"),
              py::call_guard<py::gil_scoped_release>())
         .def("segment_lengths",
-             [](const C& c) {
+             [](const C& c) -> monaca_py::Array<double, 0> {
                  std::vector<double> v;
                  {
                      py::gil_scoped_release release;
@@ -117,7 +119,7 @@ void bind_curves(py::module_& m) {
     bind_curve<3>(m, "Curve3D");
     m.def(
         "dtw_distance",
-        [](const py::object& a, const py::object& b, int window) {
+        [](const monaca_py::SequenceArg& a, const monaca_py::SequenceArg& b, int window) {
             const auto as_frames = [](const py::object& obj, const char* what) {
                 CArray arr = CArray::ensure(obj);
                 if (!arr) throw SettingsError(what, "expected an array of float64");

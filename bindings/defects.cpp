@@ -16,7 +16,7 @@ using namespace monaca;
 namespace monaca_py {
 
 py::dict defect_dict(const Defect& d) {
-    py::dict o;
+    monaca_py::AnyDict o;
     o["kind"] = std::string(to_string(d.kind));
     o["frames"] = py::make_tuple(d.frames.first, d.frames.last);
     o["action"] = std::string(to_string(d.action));
@@ -26,7 +26,7 @@ py::dict defect_dict(const Defect& d) {
 }
 
 py::dict extreme_dict(const Extreme& e) {
-    py::dict o;
+    monaca_py::AnyDict o;
     o["frame"] = e.frame;
     o["joint"] = e.joint;
     o["apex"] = e.apex;
@@ -42,8 +42,8 @@ py::list ranges(const std::vector<FrameRange>& v) {
     return out;
 }
 
-py::dict report_dict(const DefectReport& r) {
-    py::dict d;
+monaca_py::AnyDict report_dict(const DefectReport& r) {
+    monaca_py::AnyDict d;
     py::list defects;
     for (const Defect& x : r.defects) defects.append(defect_dict(x));
     d["defects"] = defects;
@@ -78,9 +78,9 @@ DefectSettings defect_settings(const py::dict& in) {
     return s;
 }
 
-py::dict defect_defaults() {
+monaca_py::AnyDict defect_defaults() {
     const DefectSettings s;
-    py::dict d;
+    monaca_py::AnyDict d;
     d["spikes"] = s.spikes;
     d["seams"] = s.seams;
     d["frozen"] = s.frozen;
@@ -105,9 +105,9 @@ ExtremeSettings extreme_settings(const py::dict& in) {
     return s;
 }
 
-py::dict extreme_defaults() {
+monaca_py::AnyDict extreme_defaults() {
     const ExtremeSettings s;
-    py::dict d;
+    monaca_py::AnyDict d;
     d["enabled"] = s.enabled;
     d["prominence"] = s.prominence;
     d["separation"] = s.separation;
@@ -116,8 +116,8 @@ py::dict extreme_defaults() {
     return d;
 }
 
-py::list extreme_list(const std::vector<Extreme>& v) {
-    py::list out;
+monaca_py::DictList extreme_list(const std::vector<Extreme>& v) {
+    monaca_py::DictList out;
     for (const Extreme& e : v) out.append(monaca_py::extreme_dict(e));
     return out;
 }
@@ -129,7 +129,8 @@ void bind_defects(py::module_& m) {
     m.def("extreme_settings_defaults", &extreme_defaults);
     m.def(
         "detect_defects",
-        [](const Motion& motion, const py::object& world, double height, const py::dict& settings, int first_frame) {
+        [](const Motion& motion, const monaca_py::PositionsArg& world, double height,
+           const monaca_py::AnyDict& settings, int first_frame) {
             const DefectSettings s = defect_settings(settings);
             const auto arg = monaca_py::frames_joints_arg<Positions>(world, 3, "world");
             const Positions& p = arg.get();
@@ -144,8 +145,8 @@ void bind_defects(py::module_& m) {
         py::arg("first_frame") = 0);
     m.def(
         "limb_extremes",
-        [](const py::object& world, double fps, double height, const std::vector<int>& limbs, int hips, int first,
-           int last, const py::dict& settings) {
+        [](const monaca_py::PositionsArg& world, double fps, double height, const std::vector<int>& limbs, int hips,
+           int first, int last, const monaca_py::AnyDict& settings) {
             const ExtremeSettings s = extreme_settings(settings);
             const auto arg = monaca_py::frames_joints_arg<Positions>(world, 3, "world");
             const Positions& p = arg.get();
@@ -160,8 +161,8 @@ void bind_defects(py::module_& m) {
         py::arg("last"), py::arg("settings") = py::dict());
     m.def(
         "root_apexes",
-        [](const py::object& world, double fps, double height, int hips, int first, int last,
-           const std::vector<std::vector<std::pair<int, int>>>& contact_spans, const py::dict& settings) {
+        [](const monaca_py::PositionsArg& world, double fps, double height, int hips, int first, int last,
+           const std::vector<std::vector<std::pair<int, int>>>& contact_spans, const monaca_py::AnyDict& settings) {
             const ExtremeSettings s = extreme_settings(settings);
             const auto arg = monaca_py::frames_joints_arg<Positions>(world, 3, "world");
             const Positions& p = arg.get();

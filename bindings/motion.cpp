@@ -23,7 +23,7 @@ Channel channel_from_string(const std::string& s) {
     throw SettingsError("channels", "unknown channel '" + s + "'");
 }
 
-py::array vec3_list(const std::vector<Vec3>& v) {
+monaca_py::Array<double, 0, 3> vec3_list(const std::vector<Vec3>& v) {
     py::array_t<double> out({static_cast<py::ssize_t>(v.size()), py::ssize_t(3)});
     auto w = out.mutable_unchecked<2>();
     for (std::size_t i = 0; i < v.size(); ++i)
@@ -66,8 +66,8 @@ void bind_motion(py::module_& m) {
         .def_static(
             "from_arrays",
             [](const std::vector<std::string>& names, const std::vector<int>& parents, const CArray& offsets,
-               double fps, const py::object& rotations, const std::vector<int>& translated_joints,
-               const py::object& translations, const std::vector<std::string>& rotation_orders,
+               double fps, const monaca_py::RotationsArg& rotations, const std::vector<int>& translated_joints,
+               const monaca_py::PositionsArg& translations, const std::vector<std::string>& rotation_orders,
                const std::string& convention) {
                 const std::size_t J = names.size();
                 if (parents.size() != J) throw SettingsError("parents", "needs one entry per joint name");
@@ -109,15 +109,15 @@ void bind_motion(py::module_& m) {
         .def_property_readonly("duration", &Motion::duration)
         .def_property_readonly("convention", [](const Motion& mo) { return std::string(to_string(mo.convention())); })
         .def_property_readonly("translated_joints", &Motion::translated_joints)
-        .def_property_readonly("rotations", [](py::object self) {
+        .def_property_readonly("rotations", [](py::object self) -> monaca_py::Array<double, 0, 0, 4> {
             Motion& mo = self.cast<Motion&>();
             return monaca_py::view_frames_joints(mo.rotations(), 4, self);
         })
-        .def_property_readonly("translations", [](py::object self) {
+        .def_property_readonly("translations", [](py::object self) -> monaca_py::Array<double, 0, 0, 3> {
             Motion& mo = self.cast<Motion&>();
             return monaca_py::view_frames_joints(mo.translations(), 3, self);
         })
-        .def("world_positions", [](const Motion& mo) {
+        .def("world_positions", [](const Motion& mo) -> monaca_py::Array<double, 0, 0, 3> {
             Positions p;
             {
                 py::gil_scoped_release release;
@@ -125,7 +125,7 @@ void bind_motion(py::module_& m) {
             }
             return monaca_py::to_numpy(std::move(p), 3);
         })
-        .def("world_rotations", [](const Motion& mo) {
+        .def("world_rotations", [](const Motion& mo) -> monaca_py::Array<double, 0, 0, 4> {
             Rotations r;
             {
                 py::gil_scoped_release release;
@@ -139,7 +139,7 @@ void bind_motion(py::module_& m) {
         }, py::arg("fps"))
         .def("select_frames", &Motion::select_frames, py::arg("frames"), py::arg("fps"));
 
-    m.def("character_height", [](const py::object& positions) {
+    m.def("character_height", [](const monaca_py::PositionsArg& positions) {
         const auto p = monaca_py::frames_joints_arg<Positions>(positions, 3, "positions");  // in place when it can
         return character_height(p.get());
     }, py::arg("positions"));

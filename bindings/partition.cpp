@@ -30,11 +30,11 @@ std::vector<double> doubles(const py::handle& obj, const char* what) {
     return std::vector<double>(arr.data(), arr.data() + arr.size());
 }
 
-py::array_t<int> ints_to_numpy(const std::vector<int>& v) {
+monaca_py::Array<int, 0> ints_to_numpy(const std::vector<int>& v) {
     return py::array_t<int>(static_cast<py::ssize_t>(v.size()), v.data());
 }
 
-py::array_t<double> doubles_to_numpy(const std::vector<double>& v) {
+monaca_py::Array<double, 0> doubles_to_numpy(const std::vector<double>& v) {
     return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data());
 }
 
@@ -84,12 +84,13 @@ void bind_partition(py::module_& m) {
         .def_readonly("dtw_error", &InbetweenResult::dtw_error)
         .def_readonly("cap_hit", &InbetweenResult::cap_hit);
 
-    m.def("joint_entropy", [](const py::object& clip) {
+    m.def("joint_entropy", [](const monaca_py::Positions2DArg& clip) {
         const Positions2D p = positions(clip, "clip");
         py::gil_scoped_release release;
         return joint_entropy(p);
     }, py::arg("clip"));
-    m.def("joint_weighting", [](const py::object& clip, const std::vector<int>& keys) {
+    m.def("joint_weighting", [](const monaca_py::Positions2DArg& clip, const std::vector<int>& keys)
+                                 -> py::typing::Tuple<monaca_py::Array<double, 0>, monaca_py::Array<double, 0>> {
         const Positions2D p = positions(clip, "clip");
         JointWeighting w;
         {
@@ -98,33 +99,33 @@ void bind_partition(py::module_& m) {
         }
         return py::make_tuple(doubles_to_numpy(w.entropy), doubles_to_numpy(w.mean_interval_path));
     }, py::arg("clip"), py::arg("keyframes"));
-    m.def("joint_weights", [](const py::object& interval, const py::object& entropy,
-                              const py::object& mean_path) {
+    m.def("joint_weights", [](const monaca_py::Positions2DArg& interval, const monaca_py::JointsArg& entropy,
+                              const monaca_py::JointsArg& mean_path) {
         const Positions2D p = positions(interval, "interval");
         JointWeighting w{doubles(entropy, "entropy"), doubles(mean_path, "mean_interval_path")};
         py::gil_scoped_release release;
         return joint_weights(p, w);
     }, py::arg("interval"), py::arg("entropy"), py::arg("mean_interval_path"));
-    m.def("interval_speed", [](const py::object& interval) {
+    m.def("interval_speed", [](const monaca_py::Positions2DArg& interval) {
         const Positions2D p = positions(interval, "interval");
         py::gil_scoped_release release;
         return interval_speed(p);
     }, py::arg("interval"));
-    m.def("fastest_frame", [](const py::object& interval) {
+    m.def("fastest_frame", [](const monaca_py::Positions2DArg& interval) {
         const Positions2D p = positions(interval, "interval");
         py::gil_scoped_release release;
         return fastest_frame(p);
     }, py::arg("interval"));
-    m.def("segment_distances", [](const py::object& interval, const std::vector<int>& frames,
-                                  const std::string& curve, const py::object& weights) {
+    m.def("segment_distances", [](const monaca_py::Positions2DArg& interval, const std::vector<int>& frames,
+                                  const std::string& curve, const monaca_py::OptionalJointsArg& weights) {
         const Positions2D p = positions(interval, "interval");
         const CurveType type = curve_type_from_string(curve, "curve");
         const std::vector<double> w = doubles(weights, "weights");
         py::gil_scoped_release release;
         return segment_distances(p, frames, type, w);
     }, py::arg("interval"), py::arg("frames"), py::arg("curve"), py::arg("weights") = py::none());
-    m.def("rebuild_trajectories", [](const py::object& interval, const std::vector<int>& frames,
-                                     const std::string& curve) {
+    m.def("rebuild_trajectories", [](const monaca_py::Positions2DArg& interval, const std::vector<int>& frames,
+                                     const std::string& curve) -> monaca_py::Array<double, 0, 0, 2> {
         const Positions2D p = positions(interval, "interval");
         const CurveType type = curve_type_from_string(curve, "curve");
         Positions2D out;
@@ -134,7 +135,7 @@ void bind_partition(py::module_& m) {
         }
         return monaca_py::to_numpy(std::move(out), 2);
     }, py::arg("interval"), py::arg("frames"), py::arg("curve"));
-    m.def("rebuild_error", [](const py::object& interval, const std::vector<int>& frames,
+    m.def("rebuild_error", [](const monaca_py::Positions2DArg& interval, const std::vector<int>& frames,
                               const std::string& curve, int window) {
         const Positions2D p = positions(interval, "interval");
         const CurveType type = curve_type_from_string(curve, "curve");
@@ -147,24 +148,25 @@ void bind_partition(py::module_& m) {
         return py::make_tuple(c1, c2);
     }, py::arg("distances"), py::arg("segment"));
 
-    m.def("partition_tsume", [](const py::object& interval, int count, const InbetweenSettings& s,
-                                const py::object& weights, int fastest) {
+    m.def("partition_tsume", [](const monaca_py::Positions2DArg& interval, int count, const InbetweenSettings& s,
+                                const monaca_py::OptionalJointsArg& weights, int fastest) {
         const Positions2D p = positions(interval, "interval");
         const std::vector<double> w = doubles(weights, "weights");
         py::gil_scoped_release release;
         return partition_tsume(p, count, s, w, fastest);
     }, py::arg("interval"), py::arg("count"), py::arg("settings"), py::arg("weights") = py::none(),
           py::arg("fastest") = -1);
-    m.def("measure_inbetweens", [](const py::object& interval, const std::vector<int>& frames,
-                                   const InbetweenSettings& s, const py::object& weights, int fastest) {
+    m.def("measure_inbetweens", [](const monaca_py::Positions2DArg& interval, const std::vector<int>& frames,
+                                   const InbetweenSettings& s, const monaca_py::OptionalJointsArg& weights,
+                                   int fastest) {
         const Positions2D p = positions(interval, "interval");
         const std::vector<double> w = doubles(weights, "weights");
         py::gil_scoped_release release;
         return measure_inbetweens(p, frames, s, w, fastest);
     }, py::arg("interval"), py::arg("frames"), py::arg("settings"), py::arg("weights") = py::none(),
           py::arg("fastest") = -1);
-    m.def("count_inbetweens", [](const py::object& interval, int max_count, const InbetweenSettings& s,
-                                 const py::object& weights, int fastest) {
+    m.def("count_inbetweens", [](const monaca_py::Positions2DArg& interval, int max_count, const InbetweenSettings& s,
+                                 const monaca_py::OptionalJointsArg& weights, int fastest) {
         const Positions2D p = positions(interval, "interval");
         const std::vector<double> w = doubles(weights, "weights");
         InbetweenCount c;
@@ -175,8 +177,9 @@ void bind_partition(py::module_& m) {
         return py::make_tuple(c.count, c.dtw_error, c.cap_hit, c.still);
     }, py::arg("interval"), py::arg("max_count"), py::arg("settings"), py::arg("weights") = py::none(),
           py::arg("fastest") = -1);
-    m.def("apply_fast_motion", [](const py::object& interval, int count, double omission, int obake,
-                                  const InbetweenSettings& s, const py::object& weights, int fastest) {
+    m.def("apply_fast_motion", [](const monaca_py::Positions2DArg& interval, int count, double omission, int obake,
+                                  const InbetweenSettings& s, const monaca_py::OptionalJointsArg& weights,
+                                  int fastest) {
         const Positions2D p = positions(interval, "interval");
         const std::vector<double> w = doubles(weights, "weights");
         FastMotionSettings fs;
@@ -187,7 +190,7 @@ void bind_partition(py::module_& m) {
             py::gil_scoped_release release;
             r = apply_fast_motion(p, count, fs, s, w, fastest);
         }
-        py::dict d;
+        monaca_py::AnyDict d;
         d["frames"] = ints_to_numpy(r.frames);
         d["distances"] = doubles_to_numpy(r.distances);
         d["omitted"] = py::make_tuple(r.omitted.first, r.omitted.last);
@@ -204,16 +207,16 @@ void bind_partition(py::module_& m) {
     }, py::arg("interval"), py::arg("count"), py::arg("omission"), py::arg("obake"), py::arg("settings"),
           py::arg("weights") = py::none(), py::arg("fastest") = -1);
     m.def("adjacent_ratio", [](const std::vector<double>& d) { return adjacent_ratio(d); }, py::arg("distances"));
-    m.def("partition_even", [](const py::object& interval, int count, const InbetweenSettings& s,
-                               const py::object& weights, int fastest) {
+    m.def("partition_even", [](const monaca_py::Positions2DArg& interval, int count, const InbetweenSettings& s,
+                               const monaca_py::OptionalJointsArg& weights, int fastest) {
         const Positions2D p = positions(interval, "interval");
         const std::vector<double> w = doubles(weights, "weights");
         py::gil_scoped_release release;
         return partition_even(p, count, s, w, fastest);
     }, py::arg("interval"), py::arg("count"), py::arg("settings"), py::arg("weights") = py::none(),
           py::arg("fastest") = -1);
-    m.def("choose_inbetweens", [](const py::object& interval, int max_count, const InbetweenSettings& s,
-                                  const py::object& weights, int fastest) {
+    m.def("choose_inbetweens", [](const monaca_py::Positions2DArg& interval, int max_count, const InbetweenSettings& s,
+                                  const monaca_py::OptionalJointsArg& weights, int fastest) {
         const Positions2D p = positions(interval, "interval");
         const std::vector<double> w = doubles(weights, "weights");
         py::gil_scoped_release release;

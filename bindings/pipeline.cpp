@@ -123,7 +123,7 @@ py::dict analysis_dict(Analysis& an) {
 }  // namespace
 
 void bind_pipeline(py::module_& m) {
-    m.def("setting_infos", [] {
+    m.def("setting_infos", []() -> monaca_py::DictList {
         py::list out;
         for (const SettingInfo& i : setting_infos()) out.append(info_dict(i));
         return out;
@@ -132,7 +132,7 @@ void bind_pipeline(py::module_& m) {
         return settings_to_json(settings_from_json(Json::parse(text, "settings"))).dump(2);
     }, py::arg("settings_json"), "Validates settings JSON; returns every setting with its value.");
     m.def("convert", [](const py::object& motion_obj, const std::string& settings_json, const std::string& source_path,
-                        int threads) {
+                        int threads) -> monaca_py::AnyDict {
         if (!py::isinstance<Motion>(motion_obj))
             throw py::type_error("convert: motion must be a monaca.Motion, got " +
                                  std::string(py::str(py::type::of(motion_obj).attr("__name__"))));

@@ -44,8 +44,8 @@ PoseEditSettings settings_from(const py::dict& in) {
     return s;
 }
 
-py::dict settings_dict(const PoseEditSettings& s) {
-    py::dict d;
+monaca_py::AnyDict settings_dict(const PoseEditSettings& s) {
+    monaca_py::AnyDict d;
     d["twist_threshold_deg"] = s.twist_threshold_deg;
     d["max_deviation_deg"] = s.max_deviation_deg;
     d["twist_omission"] = s.twist_omission;
@@ -75,13 +75,13 @@ Vec3 vec3_from(const py::handle& obj, const char* what) {
     return Vec3(a.data()[0], a.data()[1], a.data()[2]);
 }
 
-py::array_t<double> vec3_array(const Vec3& v) {
+monaca_py::Array<double, 3> vec3_array(const Vec3& v) {
     py::array_t<double> out(3);
     for (int i = 0; i < 3; ++i) out.mutable_data()[i] = v[i];
     return out;
 }
 
-py::array_t<double> quat_array(const Quat& q) {
+monaca_py::Array<double, 4> quat_array(const Quat& q) {
     py::array_t<double> out(4);
     double* w = out.mutable_data();
     w[0] = q.x;
@@ -95,8 +95,8 @@ py::array_t<double> doubles(const std::vector<double>& v) {
     return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data());
 }
 
-py::dict plan_dict(const TwistPlan& p) {
-    py::dict d;
+monaca_py::AnyDict plan_dict(const TwistPlan& p) {
+    monaca_py::AnyDict d;
     d["kind"] = std::string(to_string(p.kind));
     d["twist"] = doubles(p.twist);
     d["changing"] = p.changing;
@@ -130,7 +130,7 @@ std::vector<FrameRange> spans_from(const py::handle& obj, const std::string& wha
 void bind_pose_edit(py::module_& m) {
     m.def("pose_edit_settings_defaults", [] { return settings_dict(PoseEditSettings{}); });
     m.def(
-        "validate_pose_edit_settings", [](const py::dict& d) { settings_from(d).validate(); },
+        "validate_pose_edit_settings", [](const monaca_py::AnyDict& d) { settings_from(d).validate(); },
         py::arg("settings"));
     m.def("limb_names", [] {
         std::vector<std::string> v;
@@ -140,7 +140,7 @@ void bind_pose_edit(py::module_& m) {
 
     m.def(
         "torso_twist",
-        [](const py::object& positions, const RoleMap& roles) {
+        [](const monaca_py::PositionsArg& positions, const RoleMap& roles) {
             Positions p = monaca_py::frames_joints_from_numpy<Positions>(positions, 3, "positions");
             std::vector<double> t;
             {
@@ -160,12 +160,12 @@ void bind_pose_edit(py::module_& m) {
 
     m.def(
         "two_bone_ik",
-        [](const py::object& root, const py::object& mid, const py::object& end,
-           const py::object& target, const py::object& pole) {
+        [](const monaca_py::Vec3Arg& root, const monaca_py::Vec3Arg& mid, const monaca_py::Vec3Arg& end,
+           const monaca_py::Vec3Arg& target, const monaca_py::Vec3Arg& pole) {
             TwoBoneIkInput in{vec3_from(root, "root"), vec3_from(mid, "mid"), vec3_from(end, "end"),
                               vec3_from(target, "target"), vec3_from(pole, "pole")};
             const TwoBoneIkResult r = two_bone_ik(in);
-            py::dict d;
+            monaca_py::AnyDict d;
             d["mid"] = vec3_array(r.mid);
             d["end"] = vec3_array(r.end);
             d["upper_delta"] = quat_array(r.upper_delta);
@@ -180,8 +180,9 @@ void bind_pose_edit(py::module_& m) {
     m.def(
         "edit_drawings",
         [](const Motion& motion, const RoleMap& roles,
-           const std::vector<std::tuple<int, int, bool>>& drawings, const py::list& contacts,
-           const py::dict& settings, const py::list& per_interval, double fps) {
+           const std::vector<std::tuple<int, int, bool>>& drawings,
+           const py::typing::List<monaca_py::SpanList>& contacts,
+           const monaca_py::AnyDict& settings, const monaca_py::DictList& per_interval, double fps) {
             std::vector<DrawingRef> refs;
             refs.reserve(drawings.size());
             for (const auto& t : drawings) refs.push_back({std::get<0>(t), std::get<1>(t), std::get<2>(t)});
@@ -218,7 +219,7 @@ void bind_pose_edit(py::module_& m) {
             }
             py::list intervals;
             for (const IntervalEdit& ie : r.intervals) {
-                py::dict d;
+                monaca_py::AnyDict d;
                 d["interval"] = ie.interval;
                 d["first_drawing"] = ie.first_drawing;
                 d["last_drawing"] = ie.last_drawing;
@@ -227,7 +228,7 @@ void bind_pose_edit(py::module_& m) {
                 d["forced"] = ie.forced;
                 intervals.append(d);
             }
-            py::dict out;
+            monaca_py::AnyDict out;
             out["motion"] = std::move(r.motion);
             out["twist_original"] = tw0;
             out["twist"] = tw;

@@ -9,7 +9,7 @@ void bind_roles(py::module_& m) {
     py::class_<RoleMap>(m, "RoleMap", "Joint index per role, and the torso chain (hips ... head).")
         .def("__getitem__", [](const RoleMap& r, const std::string& name) { return r[role_from_string(name)]; })
         .def("as_dict", [](const RoleMap& r) {
-            py::dict d;
+            py::typing::Dict<py::str, py::int_> d;
             for (int i = 0; i < kNumRoles; ++i) d[to_string(static_cast<Role>(i))] = r.joints[static_cast<std::size_t>(i)];
             return d;
         })

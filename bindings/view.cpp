@@ -38,7 +38,7 @@ Vec3 vec3_from(const py::handle& obj, const char* what) {
     return {arr.data()[0], arr.data()[1], arr.data()[2]};
 }
 
-py::array vec3_to(const Vec3& v) {
+monaca_py::Array<double, 3> vec3_to(const Vec3& v) {
     py::array_t<double> out(3);
     double* w = out.mutable_data();
     w[0] = v.x, w[1] = v.y, w[2] = v.z;
@@ -57,14 +57,14 @@ std::vector<Vec3> vec3s_from(const py::handle& obj, const char* what) {
     return out;
 }
 
-py::array vec3s_to(const std::vector<Vec3>& v) {
+monaca_py::Array<double, 0, 3> vec3s_to(const std::vector<Vec3>& v) {
     py::array_t<double> out({static_cast<py::ssize_t>(v.size()), py::ssize_t(3)});
     std::memcpy(out.mutable_data(), reinterpret_cast<const double*>(v.data()),
                 sizeof(double) * 3 * v.size());
     return out;
 }
 
-py::array to_array(const std::vector<double>& v) {
+monaca_py::Array<double, 0> to_array(const std::vector<double>& v) {
     py::array_t<double> out(static_cast<py::ssize_t>(v.size()));
     std::copy(v.begin(), v.end(), out.mutable_data());
     return out;
@@ -93,8 +93,8 @@ ViewSettings view_settings(const py::dict& in) {
     return s;
 }
 
-py::dict view_dict(const ViewSettings& s) {
-    py::dict d;
+monaca_py::AnyDict view_dict(const ViewSettings& s) {
+    monaca_py::AnyDict d;
     d["fov_deg"] = s.fov_deg;
     d["orthographic"] = s.orthographic;
     d["margin"] = s.margin;
@@ -112,8 +112,8 @@ CutSettings cut_settings(const py::dict& in) {
     return s;
 }
 
-py::dict cut_dict(const CutSettings& s) {
-    py::dict d;
+monaca_py::AnyDict cut_dict(const CutSettings& s) {
+    monaca_py::AnyDict d;
     d["enabled"] = s.enabled;
     d["min_angle_deg"] = s.min_angle_deg;
     d["min_duration"] = s.min_duration;
@@ -134,8 +134,8 @@ Camera camera_from(const py::dict& in) {
     return c;
 }
 
-py::dict camera_dict(const Camera& c) {
-    py::dict d;
+monaca_py::AnyDict camera_dict(const Camera& c) {
+    monaca_py::AnyDict d;
     d["position"] = vec3_to(c.position);
     d["target"] = vec3_to(c.target);
     d["up"] = vec3_to(c.up);
@@ -145,17 +145,17 @@ py::dict camera_dict(const Camera& c) {
     return d;
 }
 
-py::dict line_dict(const ImaginaryLine& l) {
-    py::dict d;
+monaca_py::AnyDict line_dict(const ImaginaryLine& l) {
+    monaca_py::AnyDict d;
     d["direction"] = vec3_to(l.direction);
     d["camera_side"] = vec3_to(l.camera_side);
     return d;
 }
 
-py::dict plan_dict(const CutPlan& plan) {
+monaca_py::AnyDict plan_dict(const CutPlan& plan) {
     py::list cuts;
     for (const PlannedCut& c : plan.cuts) {
-        py::dict d;
+        monaca_py::AnyDict d;
         d["frames"] = py::make_tuple(c.frames.first, c.frames.last);
         d["intervals"] = py::make_tuple(c.intervals.first, c.intervals.last);
         d["view"] = vec3_to(c.view);
@@ -163,7 +163,7 @@ py::dict plan_dict(const CutPlan& plan) {
         d["duration"] = c.duration;
         cuts.append(d);
     }
-    py::dict out;
+    monaca_py::AnyDict out;
     out["cuts"] = cuts;
     out["line"] = line_dict(plan.line);
     return out;
@@ -180,20 +180,20 @@ void bind_view(py::module_& m) {
     m.def("cut_settings_defaults", [] { return cut_dict(CutSettings{}); });
     m.def("camera_defaults", [] { return camera_dict(Camera{}); });
     m.def(
-        "validate_view_settings", [](const py::dict& d) { view_settings(d).validate(); },
+        "validate_view_settings", [](const monaca_py::AnyDict& d) { view_settings(d).validate(); },
         py::arg("settings"));
     m.def(
-        "validate_cut_settings", [](const py::dict& d) { cut_settings(d).validate(); },
+        "validate_cut_settings", [](const monaca_py::AnyDict& d) { cut_settings(d).validate(); },
         py::arg("settings"));
     m.def(
-        "validate_camera", [](const py::dict& d) { camera_from(d).validate(); }, py::arg("camera"));
+        "validate_camera", [](const monaca_py::AnyDict& d) { camera_from(d).validate(); }, py::arg("camera"));
 
     py::class_<ViewAnalysis>(m, "ViewAnalysis",
                              "Per-frame pose triangles, face directions and candidate views "
                              "(spec §3.2); arrays are copies.")
         .def_property_readonly("num_frames", &ViewAnalysis::num_frames)
         .def_property_readonly("triangle_joints",
-                               [](const ViewAnalysis& a) {
+                               [](const ViewAnalysis& a) -> monaca_py::Array<int, 0, 3> {
                                    py::array_t<int> out({static_cast<py::ssize_t>(a.triangles.size()),
                                                          py::ssize_t(3)});
                                    int* w = out.mutable_data();
@@ -221,7 +221,7 @@ void bind_view(py::module_& m) {
 
     m.def(
         "face_directions",
-        [](const py::object& positions, const RoleMap& roles) {
+        [](const monaca_py::PositionsArg& positions, const RoleMap& roles) {
             const auto arg = positions_from(positions);
             const Positions& p = arg.get();
             std::vector<Vec3> f;
@@ -235,7 +235,7 @@ void bind_view(py::module_& m) {
 
     m.def(
         "face_directions_from_bone",
-        [](const py::object& world_rotations, int joint, const py::object& axis) {
+        [](const monaca_py::RotationsArg& world_rotations, int joint, const monaca_py::Vec3Arg& axis) {
             // (F, J, 4) scalar-last quaternions = GLM's dquat storage (x, y, z, w).
             const auto arg = monaca_py::frames_joints_arg<Rotations>(world_rotations, 4, "world_rotations");
             const Rotations& r = arg.get();
@@ -251,7 +251,7 @@ void bind_view(py::module_& m) {
 
     m.def(
         "analyse_views",
-        [](const py::object& positions, const RoleMap& roles, const py::object& face) {
+        [](const monaca_py::PositionsArg& positions, const RoleMap& roles, const monaca_py::OptionalFrames3Arg& face) {
             const auto arg = positions_from(positions);
             const Positions& p = arg.get();
             const std::vector<Vec3> f =
@@ -263,7 +263,8 @@ void bind_view(py::module_& m) {
 
     m.def(
         "optimal_view",
-        [](const ViewAnalysis& a, const py::object& speed, int first, const py::object& last) {
+        [](const ViewAnalysis& a, const monaca_py::FramesArg& speed, int first,
+           const py::typing::Optional<py::int_>& last) {
             const std::vector<double> s = doubles_1d(speed, "speed");
             const FrameRange r = range_of(a, first, last);
             Vec3 v;
@@ -277,8 +278,8 @@ void bind_view(py::module_& m) {
 
     m.def(
         "view_score",
-        [](const ViewAnalysis& a, const py::object& speed, const py::object& view, int first,
-           const py::object& last) {
+        [](const ViewAnalysis& a, const monaca_py::FramesArg& speed, const monaca_py::Vec3Arg& view, int first,
+           const py::typing::Optional<py::int_>& last) {
             return view_score(a, doubles_1d(speed, "speed"), range_of(a, first, last),
                               vec3_from(view, "view"));
         },
@@ -287,8 +288,8 @@ void bind_view(py::module_& m) {
 
     m.def(
         "fit_camera",
-        [](const py::object& positions, const RoleMap& roles, const py::object& view,
-           double height, int first, const py::object& last, const py::dict& settings) {
+        [](const monaca_py::PositionsArg& positions, const RoleMap& roles, const monaca_py::Vec3Arg& view,
+           double height, int first, const py::typing::Optional<py::int_>& last, const monaca_py::AnyDict& settings) {
             const auto arg = positions_from(positions);
             const Positions& p = arg.get();
             const ViewSettings s = view_settings(settings);
@@ -306,7 +307,8 @@ void bind_view(py::module_& m) {
 
     m.def(
         "project",
-        [](const py::object& positions, const py::dict& camera, double height) {
+        [](const monaca_py::PositionsArg& positions, const monaca_py::AnyDict& camera,
+           double height) -> monaca_py::Array<double, 0, 0, 2> {
             const auto arg = positions_from(positions);
             const Positions& p = arg.get();
             const Camera c = camera_from(camera);
@@ -322,16 +324,16 @@ void bind_view(py::module_& m) {
 
     m.def(
         "imaginary_line",
-        [](const ViewAnalysis& a, const py::object& speed) {
+        [](const ViewAnalysis& a, const monaca_py::FramesArg& speed) {
             return line_dict(imaginary_line(a, doubles_1d(speed, "speed")));
         },
         py::arg("analysis"), py::arg("speed"));
 
     m.def(
         "plan_cuts",
-        [](const py::object& positions, const RoleMap& roles, const py::object& speed,
-           const std::vector<int>& keyposes, double fps, double height, const py::dict& cuts,
-           const py::dict& view, const py::object& face) {
+        [](const monaca_py::PositionsArg& positions, const RoleMap& roles, const monaca_py::FramesArg& speed,
+           const std::vector<int>& keyposes, double fps, double height, const monaca_py::AnyDict& cuts,
+           const monaca_py::AnyDict& view, const monaca_py::OptionalFrames3Arg& face) {
             const auto arg = positions_from(positions);
             const Positions& p = arg.get();
             const std::vector<double> s = doubles_1d(speed, "speed");
@@ -352,7 +354,7 @@ void bind_view(py::module_& m) {
 
     m.def(
         "single_camera_plan",
-        [](const py::dict& camera, int num_frames, const std::vector<int>& keyposes, double fps) {
+        [](const monaca_py::AnyDict& camera, int num_frames, const std::vector<int>& keyposes, double fps) {
             return plan_dict(single_camera_plan(camera_from(camera), num_frames, keyposes, fps));
         },
         py::arg("camera"), py::arg("num_frames"), py::arg("keyposes"), py::arg("fps"));

@@ -27,7 +27,7 @@ class Skeleton:
     def num_joints(self) -> int:
         ...
     @property
-    def offsets(self) -> numpy.ndarray:
+    def offsets(self) -> numpy.ndarray[tuple[int, typing.Literal[3]], numpy.dtype[numpy.float64]]:
         ...
     @property
     def parents(self) -> list[int]:
@@ -37,15 +37,15 @@ class Skeleton:
         ...
 class Motion:
     @staticmethod
-    def from_arrays(joint_names: collections.abc.Sequence[str], parents: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], offsets: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], fps: typing.SupportsFloat | typing.SupportsIndex, rotations: typing.Any, translated_joints: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], translations: typing.Any, rotation_orders: collections.abc.Sequence[str] = [], convention: str = 'replace') -> Motion:
+    def from_arrays(joint_names: collections.abc.Sequence[str], parents: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], offsets: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], fps: typing.SupportsFloat | typing.SupportsIndex, rotations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 4)"], translated_joints: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], translations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], rotation_orders: collections.abc.Sequence[str] = [], convention: str = 'replace') -> Motion:
         ...
     def resample(self, fps: typing.SupportsFloat | typing.SupportsIndex) -> Motion:
         ...
     def select_frames(self, frames: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], fps: typing.SupportsFloat | typing.SupportsIndex) -> Motion:
         ...
-    def world_positions(self) -> numpy.ndarray:
+    def world_positions(self) -> numpy.ndarray[tuple[int, int, typing.Literal[3]], numpy.dtype[numpy.float64]]:
         ...
-    def world_rotations(self) -> numpy.ndarray:
+    def world_rotations(self) -> numpy.ndarray[tuple[int, int, typing.Literal[4]], numpy.dtype[numpy.float64]]:
         ...
     @property
     def convention(self) -> str:
@@ -69,7 +69,7 @@ class Motion:
     def parents(self) -> list[int]:
         ...
     @property
-    def rotations(self) -> numpy.ndarray:
+    def rotations(self) -> numpy.ndarray[tuple[int, int, typing.Literal[4]], numpy.dtype[numpy.float64]]:
         ...
     @property
     def skeleton(self) -> Skeleton:
@@ -78,7 +78,7 @@ class Motion:
     def translated_joints(self) -> list[int]:
         ...
     @property
-    def translations(self) -> numpy.ndarray:
+    def translations(self) -> numpy.ndarray[tuple[int, int, typing.Literal[3]], numpy.dtype[numpy.float64]]:
         ...
 class RoleMap:
     """
@@ -86,7 +86,7 @@ class RoleMap:
     """
     def __getitem__(self, arg0: str) -> int:
         ...
-    def as_dict(self) -> dict:
+    def as_dict(self) -> dict[str, int]:
         ...
     @property
     def torso_chain(self) -> list[int]:
@@ -95,33 +95,33 @@ class Curve2D:
     """
     A curve through points at strictly increasing knots (frames).
     """
-    def __init__(self, kind: str, knots: typing.Any, points: typing.Any) -> None:
+    def __init__(self, kind: str, knots: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(n,)"], points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(points, 2)"]) -> None:
         ...
     def arc_length(self, a: typing.SupportsFloat | typing.SupportsIndex, b: typing.SupportsFloat | typing.SupportsIndex) -> float:
         ...
-    def curvature(self, t: typing.Any) -> numpy.ndarray:
+    def curvature(self, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(n,)"]) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.float64]]:
         ...
-    def evaluate(self, t: typing.Any, order: typing.SupportsInt | typing.SupportsIndex = 0) -> numpy.ndarray:
+    def evaluate(self, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(n,)"], order: typing.SupportsInt | typing.SupportsIndex = 0) -> numpy.ndarray[tuple[int, typing.Literal[2]], numpy.dtype[numpy.float64]]:
         """
         (n,) frame times -> (n, D) values.
         """
     def segment_length(self, segment: typing.SupportsInt | typing.SupportsIndex) -> float:
         ...
-    def segment_lengths(self) -> numpy.typing.NDArray[numpy.float64]:
+    def segment_lengths(self) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.float64]]:
         ...
-    def speed(self, t: typing.Any) -> numpy.ndarray:
+    def speed(self, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(n,)"]) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.float64]]:
         ...
     @property
     def kind(self) -> str:
         ...
     @property
-    def knots(self) -> numpy.typing.NDArray[numpy.float64]:
+    def knots(self) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.float64]]:
         ...
     @property
     def num_segments(self) -> int:
         ...
     @property
-    def points(self) -> numpy.ndarray:
+    def points(self) -> numpy.ndarray[tuple[int, typing.Literal[2]], numpy.dtype[numpy.float64]]:
         ...
     @property
     def t_max(self) -> float:
@@ -133,33 +133,33 @@ class Curve3D:
     """
     A curve through points at strictly increasing knots (frames).
     """
-    def __init__(self, kind: str, knots: typing.Any, points: typing.Any) -> None:
+    def __init__(self, kind: str, knots: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(n,)"], points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(points, 3)"]) -> None:
         ...
     def arc_length(self, a: typing.SupportsFloat | typing.SupportsIndex, b: typing.SupportsFloat | typing.SupportsIndex) -> float:
         ...
-    def curvature(self, t: typing.Any) -> numpy.ndarray:
+    def curvature(self, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(n,)"]) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.float64]]:
         ...
-    def evaluate(self, t: typing.Any, order: typing.SupportsInt | typing.SupportsIndex = 0) -> numpy.ndarray:
+    def evaluate(self, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(n,)"], order: typing.SupportsInt | typing.SupportsIndex = 0) -> numpy.ndarray[tuple[int, typing.Literal[3]], numpy.dtype[numpy.float64]]:
         """
         (n,) frame times -> (n, D) values.
         """
     def segment_length(self, segment: typing.SupportsInt | typing.SupportsIndex) -> float:
         ...
-    def segment_lengths(self) -> numpy.typing.NDArray[numpy.float64]:
+    def segment_lengths(self) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.float64]]:
         ...
-    def speed(self, t: typing.Any) -> numpy.ndarray:
+    def speed(self, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(n,)"]) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.float64]]:
         ...
     @property
     def kind(self) -> str:
         ...
     @property
-    def knots(self) -> numpy.typing.NDArray[numpy.float64]:
+    def knots(self) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.float64]]:
         ...
     @property
     def num_segments(self) -> int:
         ...
     @property
-    def points(self) -> numpy.ndarray:
+    def points(self) -> numpy.ndarray[tuple[int, typing.Literal[3]], numpy.dtype[numpy.float64]]:
         ...
     @property
     def t_max(self) -> float:
@@ -230,7 +230,7 @@ class InbetweenResult:
     def count(self) -> int:
         ...
     @property
-    def distances(self) -> numpy.typing.NDArray[numpy.float64]:
+    def distances(self) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.float64]]:
         ...
     @property
     def dtw_error(self) -> float:
@@ -248,13 +248,13 @@ class InbetweenResult:
     def fastest_segment(self) -> int:
         ...
     @property
-    def frames(self) -> numpy.typing.NDArray[numpy.int32]:
+    def frames(self) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.int32]]:
         ...
     @property
     def grid(self) -> int:
         ...
     @property
-    def inbetweens(self) -> numpy.typing.NDArray[numpy.int32]:
+    def inbetweens(self) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.int32]]:
         ...
     @property
     def margin(self) -> float:
@@ -285,110 +285,110 @@ class ViewAnalysis:
     Per-frame pose triangles, face directions and candidate views (spec §3.2); arrays are copies.
     """
     @property
-    def areas(self) -> numpy.ndarray:
+    def areas(self) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.float64]]:
         ...
     @property
-    def candidates(self) -> numpy.ndarray:
+    def candidates(self) -> numpy.ndarray[tuple[int, typing.Literal[3]], numpy.dtype[numpy.float64]]:
         ...
     @property
-    def face(self) -> numpy.ndarray:
+    def face(self) -> numpy.ndarray[tuple[int, typing.Literal[3]], numpy.dtype[numpy.float64]]:
         ...
     @property
-    def normals(self) -> numpy.ndarray:
+    def normals(self) -> numpy.ndarray[tuple[int, typing.Literal[3]], numpy.dtype[numpy.float64]]:
         ...
     @property
     def num_frames(self) -> int:
         ...
     @property
-    def triangle_joints(self) -> numpy.typing.NDArray[numpy.int32]:
+    def triangle_joints(self) -> numpy.ndarray[tuple[int, typing.Literal[3]], numpy.dtype[numpy.int32]]:
         ...
 def adjacent_ratio(distances: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> float:
     ...
-def analyse_views(positions: typing.Any, roles: RoleMap, face_directions: typing.Any = None) -> ViewAnalysis:
+def analyse_views(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], roles: RoleMap, face_directions: typing.Annotated[numpy.typing.ArrayLike | None, numpy.float64, "(frames, 3)"] = None) -> ViewAnalysis:
     ...
-def apply_fast_motion(interval: typing.Any, count: typing.SupportsInt | typing.SupportsIndex, omission: typing.SupportsFloat | typing.SupportsIndex, obake: typing.SupportsInt | typing.SupportsIndex, settings: InbetweenSettings, weights: typing.Any = None, fastest: typing.SupportsInt | typing.SupportsIndex = -1) -> dict:
+def apply_fast_motion(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"], count: typing.SupportsInt | typing.SupportsIndex, omission: typing.SupportsFloat | typing.SupportsIndex, obake: typing.SupportsInt | typing.SupportsIndex, settings: InbetweenSettings, weights: typing.Annotated[numpy.typing.ArrayLike | None, numpy.float64, "(joints,)"] = None, fastest: typing.SupportsInt | typing.SupportsIndex = -1) -> dict[str, typing.Any]:
     ...
-def camera_defaults() -> dict:
+def camera_defaults() -> dict[str, typing.Any]:
     ...
-def character_height(positions: typing.Any) -> float:
+def character_height(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"]) -> float:
     ...
-def choose_inbetweens(interval: typing.Any, max_count: typing.SupportsInt | typing.SupportsIndex, settings: InbetweenSettings, weights: typing.Any = None, fastest: typing.SupportsInt | typing.SupportsIndex = -1) -> InbetweenResult:
+def choose_inbetweens(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"], max_count: typing.SupportsInt | typing.SupportsIndex, settings: InbetweenSettings, weights: typing.Annotated[numpy.typing.ArrayLike | None, numpy.float64, "(joints,)"] = None, fastest: typing.SupportsInt | typing.SupportsIndex = -1) -> InbetweenResult:
     ...
-def contact_settings_defaults() -> dict:
+def contact_settings_defaults() -> dict[str, typing.Any]:
     ...
-def contact_spans(in_contact: collections.abc.Sequence[bool], max_gap_frames: typing.SupportsInt | typing.SupportsIndex, min_frames: typing.SupportsInt | typing.SupportsIndex) -> list:
+def contact_spans(in_contact: collections.abc.Sequence[bool], max_gap_frames: typing.SupportsInt | typing.SupportsIndex, min_frames: typing.SupportsInt | typing.SupportsIndex) -> list[tuple[int, int]]:
     ...
-def convert(motion: typing.Any, settings_json: str = '{}', source_path: str = '', threads: typing.SupportsInt | typing.SupportsIndex = 0) -> dict:
+def convert(motion: typing.Any, settings_json: str = '{}', source_path: str = '', threads: typing.SupportsInt | typing.SupportsIndex = 0) -> dict[str, typing.Any]:
     ...
-def count_inbetweens(interval: typing.Any, max_count: typing.SupportsInt | typing.SupportsIndex, settings: InbetweenSettings, weights: typing.Any = None, fastest: typing.SupportsInt | typing.SupportsIndex = -1) -> tuple[int, float, bool, bool]:
+def count_inbetweens(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"], max_count: typing.SupportsInt | typing.SupportsIndex, settings: InbetweenSettings, weights: typing.Annotated[numpy.typing.ArrayLike | None, numpy.float64, "(joints,)"] = None, fastest: typing.SupportsInt | typing.SupportsIndex = -1) -> tuple[int, float, bool, bool]:
     ...
-def cut_settings_defaults() -> dict:
+def cut_settings_defaults() -> dict[str, typing.Any]:
     ...
-def defect_settings_defaults() -> dict:
+def defect_settings_defaults() -> dict[str, typing.Any]:
     ...
-def detect_defects(motion: Motion, world: typing.Any, height: typing.SupportsFloat | typing.SupportsIndex, settings: dict = {}, first_frame: typing.SupportsInt | typing.SupportsIndex = 0) -> dict:
+def detect_defects(motion: Motion, world: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], height: typing.SupportsFloat | typing.SupportsIndex, settings: dict[str, typing.Any] = {}, first_frame: typing.SupportsInt | typing.SupportsIndex = 0) -> dict[str, typing.Any]:
     ...
 def detect_roles(skeleton: Skeleton, overrides: collections.abc.Mapping[str, str] = {}) -> RoleMap:
     ...
-def detect_tpose_frame(speed: typing.Any, enabled: bool = True, ratio: typing.SupportsFloat | typing.SupportsIndex = 10.0) -> dict:
+def detect_tpose_frame(speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames,)"], enabled: bool = True, ratio: typing.SupportsFloat | typing.SupportsIndex = 10.0) -> dict[str, typing.Any]:
     ...
-def downsample_frames(first: typing.SupportsInt | typing.SupportsIndex, last: typing.SupportsInt | typing.SupportsIndex, count: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.int32]:
+def downsample_frames(first: typing.SupportsInt | typing.SupportsIndex, last: typing.SupportsInt | typing.SupportsIndex, count: typing.SupportsInt | typing.SupportsIndex) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.int32]]:
     ...
-def dtw_distance(a: typing.Any, b: typing.Any, window: typing.SupportsInt | typing.SupportsIndex = 0) -> float:
+def dtw_distance(a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(n, dim)"], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(n, dim)"], window: typing.SupportsInt | typing.SupportsIndex = 0) -> float:
     """
     (n, dim) and (m, dim) float64 sequences -> DTW distance (dtaidistance's definition).
     """
-def edit_drawings(motion: Motion, roles: RoleMap, drawings: collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, bool]], foot_contacts: list, settings: dict, per_interval: list, fps: typing.SupportsFloat | typing.SupportsIndex) -> dict:
+def edit_drawings(motion: Motion, roles: RoleMap, drawings: collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, bool]], foot_contacts: list[list[tuple[int, int]]], settings: dict[str, typing.Any], per_interval: list[dict[str, typing.Any]], fps: typing.SupportsFloat | typing.SupportsIndex) -> dict[str, typing.Any]:
     ...
-def extreme_settings_defaults() -> dict:
+def extreme_settings_defaults() -> dict[str, typing.Any]:
     ...
-def face_directions(positions: typing.Any, roles: RoleMap) -> numpy.ndarray:
+def face_directions(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], roles: RoleMap) -> numpy.ndarray[tuple[int, typing.Literal[3]], numpy.dtype[numpy.float64]]:
     ...
-def face_directions_from_bone(world_rotations: typing.Any, joint: typing.SupportsInt | typing.SupportsIndex, axis: typing.Any) -> numpy.ndarray:
+def face_directions_from_bone(world_rotations: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 4)"], joint: typing.SupportsInt | typing.SupportsIndex, axis: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(3,)"]) -> numpy.ndarray[tuple[int, typing.Literal[3]], numpy.dtype[numpy.float64]]:
     ...
-def fastest_frame(interval: typing.Any) -> int:
+def fastest_frame(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"]) -> int:
     ...
-def fit_camera(positions: typing.Any, roles: RoleMap, view: typing.Any, height: typing.SupportsFloat | typing.SupportsIndex, first: typing.SupportsInt | typing.SupportsIndex = 0, last: typing.Any = None, settings: dict = {}) -> dict:
+def fit_camera(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], roles: RoleMap, view: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(3,)"], height: typing.SupportsFloat | typing.SupportsIndex, first: typing.SupportsInt | typing.SupportsIndex = 0, last: int | None = None, settings: dict[str, typing.Any] = {}) -> dict[str, typing.Any]:
     ...
-def foot_contacts(positions: typing.Any, fps: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex, feet: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], settings: dict = {}, first_usable_frame: typing.SupportsInt | typing.SupportsIndex = 0) -> list:
+def foot_contacts(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], fps: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex, feet: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], settings: dict[str, typing.Any] = {}, first_usable_frame: typing.SupportsInt | typing.SupportsIndex = 0) -> list[dict[str, typing.Any]]:
     ...
 def format_bvh(motion: Motion) -> str:
     ...
 def format_gltf(drawings: Motion, schedule_text: str, binary: bool = True, mesh: bool = True, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> bytes:
     ...
-def gaussian_lowpass(signal: typing.Any, sigma: typing.SupportsFloat | typing.SupportsIndex, fps: typing.SupportsFloat | typing.SupportsIndex, edge: str = 'reflect') -> numpy.typing.NDArray[numpy.float64]:
+def gaussian_lowpass(signal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames,)"], sigma: typing.SupportsFloat | typing.SupportsIndex, fps: typing.SupportsFloat | typing.SupportsIndex, edge: str = 'reflect') -> numpy.ndarray[tuple[int], numpy.dtype[numpy.float64]]:
     ...
-def imaginary_line(analysis: ViewAnalysis, speed: typing.Any) -> dict:
+def imaginary_line(analysis: ViewAnalysis, speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames,)"]) -> dict[str, typing.Any]:
     ...
-def interval_speed(interval: typing.Any) -> list[float]:
+def interval_speed(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"]) -> list[float]:
     ...
-def joint_displacements(positions: typing.Any) -> numpy.typing.NDArray[numpy.float64]:
+def joint_displacements(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2 | 3)"]) -> numpy.ndarray[tuple[int, int], numpy.dtype[numpy.float64]]:
     """
     (F, J, 3|2) positions -> (F, J) displacements d_j(k).
     """
-def joint_entropy(clip: typing.Any) -> list[float]:
+def joint_entropy(clip: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"]) -> list[float]:
     ...
-def joint_weighting(clip: typing.Any, keyframes: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+def joint_weighting(clip: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"], keyframes: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> tuple[numpy.ndarray[tuple[int], numpy.dtype[numpy.float64]], numpy.ndarray[tuple[int], numpy.dtype[numpy.float64]]]:
     ...
-def joint_weights(interval: typing.Any, entropy: typing.Any, mean_interval_path: typing.Any) -> list[float]:
+def joint_weights(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"], entropy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(joints,)"], mean_interval_path: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(joints,)"]) -> list[float]:
     ...
 def key_out_frames(keys: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], komas: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], fps_in: typing.SupportsFloat | typing.SupportsIndex, fps_out: typing.SupportsFloat | typing.SupportsIndex) -> list[int]:
     ...
-def keypose_settings_defaults() -> dict:
+def keypose_settings_defaults() -> dict[str, typing.Any]:
     ...
-def limb_extremes(world: typing.Any, fps: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex, limbs: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], hips: typing.SupportsInt | typing.SupportsIndex, first: typing.SupportsInt | typing.SupportsIndex, last: typing.SupportsInt | typing.SupportsIndex, settings: dict = {}) -> list:
+def limb_extremes(world: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], fps: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex, limbs: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], hips: typing.SupportsInt | typing.SupportsIndex, first: typing.SupportsInt | typing.SupportsIndex, last: typing.SupportsInt | typing.SupportsIndex, settings: dict[str, typing.Any] = {}) -> list[dict[str, typing.Any]]:
     ...
 def limb_names() -> list[str]:
     ...
-def measure_inbetweens(interval: typing.Any, frames: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], settings: InbetweenSettings, weights: typing.Any = None, fastest: typing.SupportsInt | typing.SupportsIndex = -1) -> InbetweenResult:
+def measure_inbetweens(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"], frames: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], settings: InbetweenSettings, weights: typing.Annotated[numpy.typing.ArrayLike | None, numpy.float64, "(joints,)"] = None, fastest: typing.SupportsInt | typing.SupportsIndex = -1) -> InbetweenResult:
     ...
-def morishima_inbetweens(poses: typing.Any, first: typing.SupportsInt | typing.SupportsIndex, last: typing.SupportsInt | typing.SupportsIndex, count: typing.SupportsInt | typing.SupportsIndex) -> tuple:
+def morishima_inbetweens(poses: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, dim)"], first: typing.SupportsInt | typing.SupportsIndex, last: typing.SupportsInt | typing.SupportsIndex, count: typing.SupportsInt | typing.SupportsIndex) -> tuple[numpy.ndarray[tuple[int], numpy.dtype[numpy.int32]], float]:
     """
     -> (frames incl. both ends, sum of pose distances)
     """
-def morishima_objective(poses: typing.Any, frames: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> float:
+def morishima_objective(poses: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, dim)"], frames: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> float:
     ...
-def morishima_pose_distance(poses: typing.Any, a: typing.SupportsInt | typing.SupportsIndex, b: typing.SupportsInt | typing.SupportsIndex) -> float:
+def morishima_pose_distance(poses: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, dim)"], a: typing.SupportsInt | typing.SupportsIndex, b: typing.SupportsInt | typing.SupportsIndex) -> float:
     ...
 def name_tokens(name: str) -> list[str]:
     ...
@@ -400,25 +400,25 @@ def normalize_settings(settings_json: str) -> str:
     """
     Validates settings JSON; returns every setting with its value.
     """
-def optimal_view(analysis: ViewAnalysis, speed: typing.Any, first: typing.SupportsInt | typing.SupportsIndex = 0, last: typing.Any = None) -> numpy.ndarray:
+def optimal_view(analysis: ViewAnalysis, speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames,)"], first: typing.SupportsInt | typing.SupportsIndex = 0, last: int | None = None) -> numpy.ndarray[tuple[typing.Literal[3]], numpy.dtype[numpy.float64]]:
     ...
 def parse_bvh(text: str, source_name: str = '<string>', convention: str = 'auto') -> Motion:
     ...
-def partition_even(interval: typing.Any, count: typing.SupportsInt | typing.SupportsIndex, settings: InbetweenSettings, weights: typing.Any = None, fastest: typing.SupportsInt | typing.SupportsIndex = -1) -> InbetweenResult:
+def partition_even(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"], count: typing.SupportsInt | typing.SupportsIndex, settings: InbetweenSettings, weights: typing.Annotated[numpy.typing.ArrayLike | None, numpy.float64, "(joints,)"] = None, fastest: typing.SupportsInt | typing.SupportsIndex = -1) -> InbetweenResult:
     ...
-def partition_tsume(interval: typing.Any, count: typing.SupportsInt | typing.SupportsIndex, settings: InbetweenSettings, weights: typing.Any = None, fastest: typing.SupportsInt | typing.SupportsIndex = -1) -> InbetweenResult:
+def partition_tsume(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"], count: typing.SupportsInt | typing.SupportsIndex, settings: InbetweenSettings, weights: typing.Annotated[numpy.typing.ArrayLike | None, numpy.float64, "(joints,)"] = None, fastest: typing.SupportsInt | typing.SupportsIndex = -1) -> InbetweenResult:
     ...
 def peak_prominences(x: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], peaks: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> list[float]:
     """
     Topographic prominences of peaks of x (as scipy.signal.peak_prominences).
     """
-def plan_cuts(positions: typing.Any, roles: RoleMap, speed: typing.Any, keyposes: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], fps: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex, cuts: dict = {}, view: dict = {}, face_directions: typing.Any = None) -> dict:
+def plan_cuts(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], roles: RoleMap, speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames,)"], keyposes: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], fps: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex, cuts: dict[str, typing.Any] = {}, view: dict[str, typing.Any] = {}, face_directions: typing.Annotated[numpy.typing.ArrayLike | None, numpy.float64, "(frames, 3)"] = None) -> dict[str, typing.Any]:
     ...
-def plan_interval_twist(twist: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], threshold_deg: typing.SupportsFloat | typing.SupportsIndex, max_deviation_deg: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> dict:
+def plan_interval_twist(twist: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], threshold_deg: typing.SupportsFloat | typing.SupportsIndex, max_deviation_deg: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> dict[str, typing.Any]:
     ...
-def pose_edit_settings_defaults() -> dict:
+def pose_edit_settings_defaults() -> dict[str, typing.Any]:
     ...
-def project(positions: typing.Any, camera: dict, height: typing.SupportsFloat | typing.SupportsIndex) -> numpy.ndarray:
+def project(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], camera: dict[str, typing.Any], height: typing.SupportsFloat | typing.SupportsIndex) -> numpy.ndarray[tuple[int, int, typing.Literal[2]], numpy.dtype[numpy.float64]]:
     """
     (F, J, 3) world positions -> (F, J, 2) in units of H.
     """
@@ -428,65 +428,65 @@ def read_gltf(path: str, fps: typing.SupportsFloat | typing.SupportsIndex = 0.0,
     ...
 def read_schedule_text(path: str) -> str:
     ...
-def rebuild_error(interval: typing.Any, frames: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], curve: str, dtw_window: typing.SupportsInt | typing.SupportsIndex = 0) -> float:
+def rebuild_error(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"], frames: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], curve: str, dtw_window: typing.SupportsInt | typing.SupportsIndex = 0) -> float:
     ...
-def rebuild_trajectories(interval: typing.Any, frames: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], curve: str) -> numpy.ndarray:
+def rebuild_trajectories(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"], frames: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], curve: str) -> numpy.ndarray[tuple[int, int, typing.Literal[2]], numpy.dtype[numpy.float64]]:
     ...
-def roberts_error_table(points: typing.Any, first: typing.SupportsInt | typing.SupportsIndex, last: typing.SupportsInt | typing.SupportsIndex, error: str = 'max', time_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, table: str = 'gram') -> numpy.typing.NDArray[numpy.float64]:
+def roberts_error_table(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, dim)"], first: typing.SupportsInt | typing.SupportsIndex, last: typing.SupportsInt | typing.SupportsIndex, error: str = 'max', time_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, table: str = 'gram') -> numpy.ndarray[tuple[int, int], numpy.dtype[numpy.float64]]:
     ...
-def roberts_inbetweens(points: typing.Any, first: typing.SupportsInt | typing.SupportsIndex, last: typing.SupportsInt | typing.SupportsIndex, count: typing.SupportsInt | typing.SupportsIndex, error: str = 'max', time_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, table: str = 'gram') -> tuple:
+def roberts_inbetweens(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, dim)"], first: typing.SupportsInt | typing.SupportsIndex, last: typing.SupportsInt | typing.SupportsIndex, count: typing.SupportsInt | typing.SupportsIndex, error: str = 'max', time_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, table: str = 'gram') -> tuple[numpy.ndarray[tuple[int], numpy.dtype[numpy.int32]], float]:
     """
     -> (frames incl. both ends, selection error)
     """
-def roberts_keyframes(points: typing.Any, num_keyframes: typing.SupportsInt | typing.SupportsIndex, error: str = 'max', time_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> tuple:
+def roberts_keyframes(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, dim)"], num_keyframes: typing.SupportsInt | typing.SupportsIndex, error: str = 'max', time_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> tuple[numpy.ndarray[tuple[int], numpy.dtype[numpy.int32]], float]:
     """
     -> (frames incl. 0 and F - 1, selection error)
     """
-def roberts_segment_error(points: typing.Any, i: typing.SupportsInt | typing.SupportsIndex, j: typing.SupportsInt | typing.SupportsIndex, error: str = 'max', time_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> float:
+def roberts_segment_error(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, dim)"], i: typing.SupportsInt | typing.SupportsIndex, j: typing.SupportsInt | typing.SupportsIndex, error: str = 'max', time_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> float:
     ...
-def roberts_selection_error(points: typing.Any, frames: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], error: str = 'max', time_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> float:
+def roberts_selection_error(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, dim)"], frames: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], error: str = 'max', time_scale: typing.SupportsFloat | typing.SupportsIndex = 1.0) -> float:
     ...
 def role_names() -> list[str]:
     ...
-def root_apexes(world: typing.Any, fps: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex, hips: typing.SupportsInt | typing.SupportsIndex, first: typing.SupportsInt | typing.SupportsIndex, last: typing.SupportsInt | typing.SupportsIndex, contact_spans: collections.abc.Sequence[collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex]]] = [], settings: dict = {}) -> list:
+def root_apexes(world: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], fps: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex, hips: typing.SupportsInt | typing.SupportsIndex, first: typing.SupportsInt | typing.SupportsIndex, last: typing.SupportsInt | typing.SupportsIndex, contact_spans: collections.abc.Sequence[collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex]]] = [], settings: dict[str, typing.Any] = {}) -> list[dict[str, typing.Any]]:
     ...
 def schedule_id(schedule_text: str) -> str:
     ...
-def segment_distances(interval: typing.Any, frames: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], curve: str, weights: typing.Any = None) -> list[float]:
+def segment_distances(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"], frames: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], curve: str, weights: typing.Annotated[numpy.typing.ArrayLike | None, numpy.float64, "(joints,)"] = None) -> list[float]:
     ...
-def select_keyposes(positions: typing.Any, fps: typing.SupportsFloat | typing.SupportsIndex, settings: dict = {}, fixed: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = []) -> dict:
+def select_keyposes(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], fps: typing.SupportsFloat | typing.SupportsIndex, settings: dict[str, typing.Any] = {}, fixed: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = []) -> dict[str, typing.Any]:
     ...
-def select_keyposes_from_speed(speed: typing.Any, fps: typing.SupportsFloat | typing.SupportsIndex, settings: dict = {}, fixed: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = []) -> dict:
+def select_keyposes_from_speed(speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames,)"], fps: typing.SupportsFloat | typing.SupportsIndex, settings: dict[str, typing.Any] = {}, fixed: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = []) -> dict[str, typing.Any]:
     ...
-def setting_infos() -> list:
+def setting_infos() -> list[dict[str, typing.Any]]:
     ...
-def single_camera_plan(camera: dict, num_frames: typing.SupportsInt | typing.SupportsIndex, keyposes: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], fps: typing.SupportsFloat | typing.SupportsIndex) -> dict:
+def single_camera_plan(camera: dict[str, typing.Any], num_frames: typing.SupportsInt | typing.SupportsIndex, keyposes: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], fps: typing.SupportsFloat | typing.SupportsIndex) -> dict[str, typing.Any]:
     ...
 def spacing_conditions(distances: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], segment: typing.SupportsInt | typing.SupportsIndex) -> tuple[bool, bool]:
     ...
-def speed_distribution(positions: typing.Any, fps: typing.SupportsFloat | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float64]:
+def speed_distribution(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2 | 3)"], fps: typing.SupportsFloat | typing.SupportsIndex) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.float64]]:
     """
     (F, J, 3|2) positions -> (F,) speed S(k).
     """
-def torso_twist(positions: typing.Any, roles: RoleMap) -> numpy.typing.NDArray[numpy.float64]:
+def torso_twist(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], roles: RoleMap) -> numpy.typing.NDArray[numpy.float64]:
     ...
-def two_bone_ik(root: typing.Any, mid: typing.Any, end: typing.Any, target: typing.Any, pole: typing.Any) -> dict:
+def two_bone_ik(root: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(3,)"], mid: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(3,)"], end: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(3,)"], target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(3,)"], pole: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(3,)"]) -> dict[str, typing.Any]:
     ...
-def validate_camera(camera: dict) -> None:
+def validate_camera(camera: dict[str, typing.Any]) -> None:
     ...
-def validate_contact_settings(settings: dict) -> None:
+def validate_contact_settings(settings: dict[str, typing.Any]) -> None:
     ...
-def validate_cut_settings(settings: dict) -> None:
+def validate_cut_settings(settings: dict[str, typing.Any]) -> None:
     ...
-def validate_keypose_settings(settings: dict) -> None:
+def validate_keypose_settings(settings: dict[str, typing.Any]) -> None:
     ...
-def validate_pose_edit_settings(settings: dict) -> None:
+def validate_pose_edit_settings(settings: dict[str, typing.Any]) -> None:
     ...
-def validate_view_settings(settings: dict) -> None:
+def validate_view_settings(settings: dict[str, typing.Any]) -> None:
     ...
-def view_score(analysis: ViewAnalysis, speed: typing.Any, view: typing.Any, first: typing.SupportsInt | typing.SupportsIndex = 0, last: typing.Any = None) -> float:
+def view_score(analysis: ViewAnalysis, speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames,)"], view: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(3,)"], first: typing.SupportsInt | typing.SupportsIndex = 0, last: int | None = None) -> float:
     ...
-def view_settings_defaults() -> dict:
+def view_settings_defaults() -> dict[str, typing.Any]:
     ...
 def write_bvh(motion: Motion, path: str) -> None:
     ...
