@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Sets up a fresh machine and runs the whole test suite: the C++ tests and the installed-
-# package consumer check (ctest), then the Python tests (pytest), Blender's included.
+# Sets up a fresh machine and runs the whole test suite: the type check (mypy), the C++ tests
+# and the installed-package consumer check (ctest), then the Python tests (pytest), Blender's
+# included.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --test
@@ -9,6 +10,9 @@ bash scripts/setup.sh --test
 if command -v ccache >/dev/null 2>&1; then
   export CMAKE_CXX_COMPILER_LAUNCHER=ccache CMAKE_C_COMPILER_LAUNCHER=ccache
 fi
+
+# The package's annotations, strict ([tool.mypy] in pyproject.toml); any error fails the run.
+.venv/bin/python -m mypy
 
 generator=()
 command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)

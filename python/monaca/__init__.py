@@ -12,7 +12,7 @@ the boundary as (F, J, 4) quaternions in scalar-last order (x, y, z, w), as in s
 from __future__ import annotations
 
 import os
-from typing import Mapping, Optional, Union
+from typing import Any, Mapping, Optional, Union
 
 from .errors import (
     InputError,
@@ -24,6 +24,7 @@ from .errors import (
     SettingsError,
 )
 from . import _core
+from ._typing import ArrayLike
 from ._core import Motion, RoleMap, Skeleton
 from .curves import Curve, dtw_distance
 from . import analysis
@@ -87,12 +88,12 @@ def role_names() -> list[str]:
     return list(_core.role_names())
 
 
-def character_height(positions) -> float:
+def character_height(positions: ArrayLike) -> float:
     """H: the 95th percentile over frames of the joints' vertical (Y) extent (spec §2)."""
     return float(_core.character_height(positions))
 
 
-def synthetic_clip(**kwargs) -> Motion:
+def synthetic_clip(**kwargs: Any) -> Motion:
     """The project's own default input: a generated 120 fps clip (see :mod:`monaca.synthetic`)."""
     from .synthetic import synthetic_clip as make
 

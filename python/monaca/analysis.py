@@ -20,11 +20,16 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import Iterable, List, Optional, Sequence, Tuple
+from typing import TYPE_CHECKING, Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Type, Union
 
 import numpy as np
 
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
+
+from ._typing import ArrayLike, BoolArray, FloatArray, IntArray, SettingsT
 from . import _core
+from ._core import Motion
 from .errors import SettingsError
 
 _KEYPOSE_DEFAULTS = _core.keypose_settings_defaults()
@@ -142,11 +147,11 @@ class Candidates:
     arrays. ``rank`` is the greedy acceptance order (-1: never accepted, a stronger key is
     too close); the selection for N automatic keys is ``0 <= rank < N``."""
 
-    frame: np.ndarray
-    strength: np.ndarray
-    relative_strength: np.ndarray
-    rank: np.ndarray
-    selected: np.ndarray
+    frame: IntArray
+    strength: FloatArray
+    relative_strength: FloatArray
+    rank: IntArray
+    selected: BoolArray
 
     def __len__(self) -> int:
         return int(self.frame.size)
@@ -173,12 +178,12 @@ class KeyposeResult:
         settings: the settings used.
     """
 
-    keyposes: np.ndarray
-    automatic: np.ndarray
-    fixed: np.ndarray
+    keyposes: IntArray
+    automatic: IntArray
+    fixed: IntArray
     candidates: Candidates
-    speed: np.ndarray
-    filtered_speed: np.ndarray
+    speed: FloatArray
+    filtered_speed: FloatArray
     speed_range: float
     first_usable_frame: int
     tpose: TposeCheck
@@ -198,9 +203,9 @@ class FootContacts:
     joint: int
     spans: List[Tuple[int, int]]
     ground_level: float
-    speed: np.ndarray
+    speed: FloatArray
 
-    def in_contact(self, num_frames: int) -> np.ndarray:
+    def in_contact(self, num_frames: int) -> BoolArray:
         """Per-frame boolean flags, ``(num_frames,)``."""
         flags = np.zeros(num_frames, dtype=bool)
         for first, last in self.spans:
@@ -208,11 +213,12 @@ class FootContacts:
         return flags
 
 
-def _settings_dict(settings) -> dict:
+def _settings_dict(settings: DataclassInstance) -> Dict[str, Any]:
     return dataclasses.asdict(settings)
 
 
-def _with_overrides(settings, cls, overrides: dict, prefix: str):
+def _with_overrides(settings: Optional[SettingsT], cls: Type[SettingsT], overrides: Mapping[str, Any],
+                    prefix: str) -> SettingsT:
     names = {f.name for f in dataclasses.fields(cls)}
     for key in overrides:
         if key not in names:
@@ -226,7 +232,8 @@ def _with_overrides(settings, cls, overrides: dict, prefix: str):
     return dataclasses.replace(settings, **overrides) if overrides else settings
 
 
-def _positions_and_fps(motion_or_positions, fps: Optional[float]):
+def _positions_and_fps(motion_or_positions: Union[Motion, ArrayLike],
+                       fps: Optional[float]) -> Tuple[FloatArray, float]:
     """Accepts a Motion (world positions and fps taken from it) or an (F, J, k) array."""
     if isinstance(motion_or_positions, _core.Motion):
         motion = motion_or_positions
@@ -236,26 +243,26 @@ def _positions_and_fps(motion_or_positions, fps: Optional[float]):
     return np.ascontiguousarray(motion_or_positions, dtype=np.float64), float(fps)
 
 
-def joint_displacements(positions) -> np.ndarray:
+def joint_displacements(positions: ArrayLike) -> FloatArray:
     """d_j(k) = |x_j(k) - x_j(k-1)|, d_j(0) := d_j(1): ``(F, J, 3|2)`` -> ``(F, J)``."""
     return _core.joint_displacements(np.ascontiguousarray(positions, dtype=np.float64))
 
 
-def speed_distribution(motion_or_positions, fps: Optional[float] = None) -> np.ndarray:
+def speed_distribution(motion_or_positions: Union[Motion, ArrayLike], fps: Optional[float] = None) -> FloatArray:
     """S(k) of spec §3.1 in units per second, ``(F,)``, from a Motion or from world
     ``(F, J, 3)`` (or projected ``(F, J, 2)``) positions sampled at ``fps``."""
     positions, fps = _positions_and_fps(motion_or_positions, fps)
     return _core.speed_distribution(positions, fps)
 
 
-def gaussian_lowpass(signal, sigma: float, fps: float, edge: str = "reflect") -> np.ndarray:
+def gaussian_lowpass(signal: ArrayLike, sigma: float, fps: float, edge: str = "reflect") -> FloatArray:
     """Zero-phase Gaussian low-pass, σ in seconds, kernel truncated at 4σ; equals
     ``scipy.ndimage.gaussian_filter1d(signal, sigma * fps, mode=edge, truncate=4.0)``."""
     return _core.gaussian_lowpass(np.ascontiguousarray(signal, dtype=np.float64).reshape(-1),
                                   float(sigma), float(fps), edge)
 
 
-def detect_tpose_frame(speed, *, enabled: bool = True,
+def detect_tpose_frame(speed: ArrayLike, *, enabled: bool = True,
                        ratio: float = _KEYPOSE_DEFAULTS["tpose_ratio"]) -> TposeCheck:
     """The synthetic T-pose guard on a speed distribution S (see :class:`TposeCheck`)."""
     d = _core.detect_tpose_frame(np.ascontiguousarray(speed, dtype=np.float64).reshape(-1),
@@ -263,7 +270,7 @@ def detect_tpose_frame(speed, *, enabled: bool = True,
     return TposeCheck(**d)
 
 
-def _keypose_result(d: dict, settings: KeyposeSettings) -> KeyposeResult:
+def _keypose_result(d: Dict[str, Any], settings: KeyposeSettings) -> KeyposeResult:
     c = d["candidates"]
     return KeyposeResult(
         keyposes=d["keyposes"],
@@ -289,12 +296,12 @@ def _keypose_result(d: dict, settings: KeyposeSettings) -> KeyposeResult:
 
 
 def select_keyposes(
-    motion_or_positions,
+    motion_or_positions: Union[Motion, ArrayLike],
     fps: Optional[float] = None,
     settings: Optional[KeyposeSettings] = None,
     *,
     fixed: Iterable[int] = (),
-    **overrides,
+    **overrides: Any,
 ) -> KeyposeResult:
     """Key poses of a clip (spec §3.1) from a Motion or world positions ``(F, J, 3)``.
 
@@ -314,12 +321,12 @@ def select_keyposes(
 
 
 def select_keyposes_from_speed(
-    speed,
+    speed: ArrayLike,
     fps: float,
     settings: Optional[KeyposeSettings] = None,
     *,
     fixed: Iterable[int] = (),
-    **overrides,
+    **overrides: Any,
 ) -> KeyposeResult:
     """As :func:`select_keyposes`, from a precomputed speed distribution ``(F,)``."""
     s = _with_overrides(settings, KeyposeSettings, overrides, "keyposes")
@@ -330,14 +337,14 @@ def select_keyposes_from_speed(
 
 
 def foot_contacts(
-    motion_or_positions,
+    motion_or_positions: Union[Motion, ArrayLike],
     fps: Optional[float] = None,
     feet: Optional[Sequence[int]] = None,
     *,
     height: Optional[float] = None,
     settings: Optional[ContactSettings] = None,
     first_usable_frame: int = 0,
-    **overrides,
+    **overrides: Any,
 ) -> List[FootContacts]:
     """Foot contact spans per foot (spec §3.1, paper §6 (B)).
 
@@ -375,7 +382,7 @@ def contact_spans(in_contact: Sequence[bool], max_gap_frames: int,
                   min_frames: int) -> List[Tuple[int, int]]:
     """Per-frame contact flags -> inclusive spans: gaps of at most ``max_gap_frames`` are
     filled, then spans shorter than ``min_frames`` dropped (for hosts editing flags)."""
-    return [tuple(x) for x in _core.contact_spans([bool(b) for b in in_contact],
+    return [(int(x[0]), int(x[1])) for x in _core.contact_spans([bool(b) for b in in_contact],
                                                   int(max_gap_frames), int(min_frames))]
 
 

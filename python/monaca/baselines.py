@@ -50,9 +50,11 @@ float64 (their C++/OpenCL code is float32, the Python reference float64). At mos
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Iterable
 
 import numpy as np
 
+from ._typing import ArrayLike, FloatArray, IntArray
 from . import _core
 
 #: Frames allowed in one Roberts call (its error table is O(L³) time, L² memory).
@@ -74,20 +76,20 @@ class Selection:
             evaluated directly on the input.
     """
 
-    frames: np.ndarray
+    frames: IntArray
     objective: float
 
     @property
-    def inbetweens(self) -> np.ndarray:
+    def inbetweens(self) -> IntArray:
         """The frames without the two ends."""
         return self.frames[1:-1]
 
 
-def _poses(poses) -> np.ndarray:
+def _poses(poses: ArrayLike) -> FloatArray:
     return np.ascontiguousarray(poses, dtype=np.float64)
 
 
-def downsample_frames(first: int, last: int, count: int) -> np.ndarray:
+def downsample_frames(first: int, last: int, count: int) -> IntArray:
     """DS: ``count`` in-betweens of ``[first, last]`` spread evenly by time (only the
     in-betweens, not the ends). They are distinct, strictly inside, each the frame nearest
     its even time (halves up), and consecutive gaps differ by at most one frame.
@@ -99,17 +101,17 @@ def downsample_frames(first: int, last: int, count: int) -> np.ndarray:
     return _core.downsample_frames(int(first), int(last), int(count))
 
 
-def morishima_pose_distance(poses, a: int, b: int) -> float:
+def morishima_pose_distance(poses: ArrayLike, a: int, b: int) -> float:
     """Σ_j |x_j(a) - x_j(b)|: the pose distance of the Morishima baseline."""
     return _core.morishima_pose_distance(_poses(poses), int(a), int(b))
 
 
-def morishima_objective(poses, frames) -> float:
+def morishima_objective(poses: ArrayLike, frames: Iterable[int]) -> float:
     """The sum of :func:`morishima_pose_distance` over consecutive ``frames``."""
     return _core.morishima_objective(_poses(poses), [int(f) for f in frames])
 
 
-def morishima_inbetweens(poses, first: int, last: int, count: int) -> Selection:
+def morishima_inbetweens(poses: ArrayLike, first: int, last: int, count: int) -> Selection:
     """Morishima et al.: the ``count`` in-betweens of ``[first, last]`` maximizing the sum of
     pose distances between consecutive chosen frames (keys fixed), by exact dynamic
     programming; on ties the earliest frames win.
@@ -127,7 +129,7 @@ def morishima_inbetweens(poses, first: int, last: int, count: int) -> Selection:
     return Selection(frames, float(objective))
 
 
-def roberts_segment_error(points, i: int, j: int, *, error: str = "max",
+def roberts_segment_error(points: ArrayLike, i: int, j: int, *, error: str = "max",
                           time_scale: float = 1.0) -> float:
     """``err(i, j)`` computed point by point as the reference does: the largest distance of
     a point strictly between i and j from the line through points i and j (``"max"``), or
@@ -135,7 +137,7 @@ def roberts_segment_error(points, i: int, j: int, *, error: str = "max",
     return _core.roberts_segment_error(_poses(points), int(i), int(j), error, float(time_scale))
 
 
-def roberts_selection_error(points, frames, *, error: str = "max",
+def roberts_selection_error(points: ArrayLike, frames: Iterable[int], *, error: str = "max",
                             time_scale: float = 1.0) -> float:
     """The Roberts chord error of any selection (e.g. any schedule's drawings): the max of
     the segment errors (``"max"``) or their sum (``"sse"``). ``frames`` strictly increasing."""
@@ -143,8 +145,8 @@ def roberts_selection_error(points, frames, *, error: str = "max",
                                          float(time_scale))
 
 
-def roberts_error_table(points, first: int, last: int, *, error: str = "max",
-                        time_scale: float = 1.0, table: str = "gram") -> np.ndarray:
+def roberts_error_table(points: ArrayLike, first: int, last: int, *, error: str = "max",
+                        time_scale: float = 1.0, table: str = "gram") -> FloatArray:
     """The ``(L, L)`` error table of ``[first, last]`` the dynamic programme uses:
     element ``[i, j]`` is ``err(first + i, first + j)`` for ``i < j``, 0 elsewhere.
     ``table``: ``"gram"`` (from a Gram matrix) or ``"direct"`` (every entry point by point,
@@ -153,7 +155,7 @@ def roberts_error_table(points, first: int, last: int, *, error: str = "max",
                                      float(time_scale), table)
 
 
-def roberts_inbetweens(points, first: int, last: int, count: int, *, error: str = "max",
+def roberts_inbetweens(points: ArrayLike, first: int, last: int, count: int, *, error: str = "max",
                        time_scale: float = 1.0, table: str = "gram") -> Selection:
     """Roberts et al. on one key interval: the ``count`` in-betweens of ``[first, last]``
     (keys fixed) minimizing the selection error — what the pipeline uses.
@@ -179,7 +181,7 @@ def roberts_inbetweens(points, first: int, last: int, count: int, *, error: str 
     return Selection(frames, float(objective))
 
 
-def roberts_keyframes(points, num_keyframes: int, *, error: str = "max",
+def roberts_keyframes(points: ArrayLike, num_keyframes: int, *, error: str = "max",
                       time_scale: float = 1.0) -> Selection:
     """Roberts et al. on a whole clip, as the released code is called: the
     ``num_keyframes`` frames (0 and ``F - 1`` included) minimizing the selection error.

@@ -34,10 +34,16 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any, Dict, List, Optional, Tuple, Union
+from typing import TYPE_CHECKING, Any, Callable, Dict, List, Optional, Tuple, Union
 
 from .errors import MonacaError, SettingsError
 from .writers import FORMATS, check_format, require, write_result
+
+if TYPE_CHECKING:
+    from .pipeline import Settings
+
+#: convert_clip's signature: (src, output, schedule, settings_json, rel) -> report dict.
+Worker = Callable[[str, str, str, str, str], Dict[str, Any]]
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -189,7 +195,7 @@ def up_to_date(src: Path, output: Path, schedule: Path, settings: Dict[str, Any]
             recorded = json.load(f).get("settings")
     except (OSError, ValueError, AttributeError):
         return False
-    return recorded == settings
+    return bool(recorded == settings)
 
 
 # --- the worker ---------------------------------------------------------------------------
@@ -235,12 +241,13 @@ def _pool(workers: int) -> ProcessPoolExecutor:
     return ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
 
 
-def _run_alone(job: Tuple[str, str, str, str, str], worker=convert_clip) -> Dict[str, Any]:
+def _run_alone(job: Tuple[str, str, str, str, str], worker: Worker = convert_clip) -> Dict[str, Any]:
     """Runs one job in a fresh single-worker pool; a dead worker becomes a failure."""
     start = time.perf_counter()
     pool = _pool(1)
     try:
-        return pool.submit(worker, *job).result()
+        report: Dict[str, Any] = pool.submit(worker, *job).result()
+        return report
     except BrokenProcessPool:
         return {"path": job[4], "status": "failed", "outputs": [], "seconds": time.perf_counter() - start,
                 "error": "worker process died while converting this clip (a crash in native code?)"}
@@ -256,10 +263,10 @@ def default_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
-def convert_tree(in_dir: PathLike, out_dir: PathLike, *, workers: Optional[int] = None, settings=None,
+def convert_tree(in_dir: PathLike, out_dir: PathLike, *, workers: Optional[int] = None, settings: Optional[Settings] = None,
                  force: bool = False, progress: Optional[bool] = None,
-                 summary_path: Optional[PathLike] = None, format: str = "bvh", _worker=None,
-                 **overrides) -> BatchSummary:
+                 summary_path: Optional[PathLike] = None, format: str = "bvh", _worker: Optional[Worker] = None,
+                 **overrides: Any) -> BatchSummary:
     """Converts every BVH below ``in_dir`` into ``out_dir`` (see the module docstring).
 
     Args:
@@ -324,7 +331,7 @@ def convert_tree(in_dir: PathLike, out_dir: PathLike, *, workers: Optional[int] 
         if jobs:
             pending = deque(jobs)
             pool = _pool(min(n_workers, len(jobs)))
-            inflight: Dict[Any, tuple] = {}
+            inflight: Dict[Any, Tuple[Any, ...]] = {}
             try:
                 while pending or inflight:
                     while pending and len(inflight) < n_workers:

@@ -9,14 +9,26 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import Optional
+from typing import TYPE_CHECKING, Any, Callable, Dict, List, Mapping, Optional, Tuple, TypedDict, TypeVar, Union
 
 import click
 
 from . import errors
 
+if TYPE_CHECKING:
+    from ._core import Motion
+    from .pipeline import Settings
 
-def _load(path: Optional[str], convention: str = "auto"):
+#: What a setting option holds (None: not given on the command line).
+OptionValue = Optional[Union[bool, int, float, str]]
+_Command = TypeVar("_Command", bound=Callable[..., Any])
+
+
+class _SizeArg(TypedDict, total=False):
+    size: Tuple[int, int]  # the plots' picture size, when --size is given
+
+
+def _load(path: Optional[str], convention: str = "auto") -> Tuple[Motion, str]:
     """The motion of ``path`` (BVH, or a skinned glTF animation by its .glb/.gltf extension),
     or the built-in synthetic clip when no path is given."""
     import monaca
@@ -31,7 +43,7 @@ def _load(path: Optional[str], convention: str = "auto"):
 class _Group(click.Group):
     """Turns MonacaError into a one-line message and exit code 2, never a traceback."""
 
-    def invoke(self, ctx: click.Context):
+    def invoke(self, ctx: click.Context) -> Any:
         try:
             return super().invoke(ctx)
         except errors.MonacaError as exc:
@@ -65,7 +77,7 @@ def inspect(file: Optional[str], convention: str, as_json: bool, plot_path: Opti
     motion, name = _load(file, convention)
     positions = motion.world_positions()
     height = monaca.character_height(positions)
-    info = {
+    info: Dict[str, Any] = {
         "file": name,
         "frames": motion.num_frames,
         "fps": motion.fps,
@@ -135,19 +147,21 @@ _FLAGS = {  # booleans: --cuts/--no-cuts style
 }
 
 
-def _describe(info: dict) -> str:
+def _describe(info: Mapping[str, Any]) -> str:
     default = info["default"]
     if info["type"] == "bool":
         default = "on" if default else "off"
     text = f"{info['help']} [default: {default}"
     if info["type"] in ("float", "int"):
         lo, hi = info["min"], info["max"]
-        fmt = (lambda v: str(int(v))) if info["type"] == "int" else (lambda v: f"{v:g}")
+        def fmt(v: float) -> str:
+            return str(int(v)) if info["type"] == "int" else f"{v:g}"
+
         text += f"; range {fmt(lo)}..{fmt(hi)}"
     return text + "]"
 
 
-def _setting_options(func):
+def _setting_options(func: _Command) -> _Command:
     """Adds one option per setting of the core's table, each with its default and range."""
     from .pipeline import setting_infos
 
@@ -160,7 +174,7 @@ def _setting_options(func):
         else:
             long = "--" + name.replace(".", "-").replace("_", "-")
             names = [_SHORT[name], long] if name in _SHORT and _SHORT[name] != long else [long]
-            kind = {"float": float, "int": int}.get(info["type"])
+            kind: Union[type, click.Choice[str], None] = {"float": float, "int": int}.get(info["type"])
             if info["type"] == "choice":
                 kind = click.Choice(info["choices"])
             opt = click.option(*names, dest, type=kind, default=None, help=_describe(info))
@@ -168,7 +182,7 @@ def _setting_options(func):
     return func
 
 
-def _frames(text: Optional[str], name: str) -> list:
+def _frames(text: Optional[str], name: str) -> List[int]:
     if not text:
         return []
     try:
@@ -193,8 +207,9 @@ def _frames(text: Optional[str], name: str) -> list:
 @click.option("--threads", type=click.IntRange(0, 256), default=0, show_default=True,
               help="Threads for the in-betweens and the other per-interval/per-frame stages (0 = one per CPU); the result is the same for any value.")
 @_setting_options
-def convert(file, output, schedule_path, convention, fixed_keyposes, keypose_frames, settings_file, quiet, threads,
-            **opts):
+def convert(file: Optional[str], output: Optional[str], schedule_path: Optional[str], convention: str,
+            fixed_keyposes: Optional[str], keypose_frames: Optional[str], settings_file: Optional[str], quiet: bool,
+            threads: int, **opts: OptionValue) -> None:
     """Convert a BVH file or a skinned glTF animation (.glb, .gltf) into limited animation.
 
     Without FILE, the built-in synthetic clip is converted.
@@ -256,7 +271,7 @@ def convert(file, output, schedule_path, convention, fixed_keyposes, keypose_fra
 # --- pictures, videos and batch conversion (issue 9) -----------------------------------------
 
 
-def _settings_from(opts: dict, settings_file: Optional[str]):
+def _settings_from(opts: Mapping[str, OptionValue], settings_file: Optional[str]) -> Settings:
     """A Settings from a --settings file and the setting options (as ``convert`` builds it)."""
     import monaca
 
@@ -272,7 +287,7 @@ def _progress() -> bool:
     return sys.stderr.isatty()
 
 
-def _intervals(text: Optional[str]):
+def _intervals(text: Optional[str]) -> Optional[Tuple[int, int]]:
     if not text:
         return None
     try:
@@ -300,7 +315,8 @@ _COMPARE_HELP = "Baselines beside MoNACA, comma-separated: ds, morishima, robert
               help="A JSON file of settings (as in a schedule's \"settings\"); options override it.")
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors.")
 @_setting_options
-def preview(file, output, compare, original, panel_size, convention, settings_file, quiet, **opts):
+def preview(file: Optional[str], output: str, compare: Optional[str], original: bool, panel_size: str, convention: str,
+            settings_file: Optional[str], quiet: bool, **opts: OptionValue) -> None:
     """Render the converted motion as a stick-figure video at the output rate (24 fps).
 
     Each panel is seen through the schedule's cut cameras and cuts where it cuts; obake
@@ -336,7 +352,9 @@ def preview(file, output, compare, original, panel_size, convention, settings_fi
               help="A JSON file of settings (as in a schedule's \"settings\"); options override it.")
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors.")
 @_setting_options
-def sheet(file, output, compare, columns, cell, interval_range, convention, settings_file, quiet, **opts):
+def sheet(file: Optional[str], output: str, compare: Optional[str], columns: int, cell: str,
+          interval_range: Optional[str], convention: str, settings_file: Optional[str], quiet: bool,
+          **opts: OptionValue) -> None:
     """Draw a contact sheet like the paper's Figures 4 and 6.
 
     The drawings of the clip in order, seen through their cut's camera: key poses framed,
@@ -376,18 +394,20 @@ def sheet(file, output, compare, columns, cell, interval_range, convention, sett
               help="A JSON file of settings (as in a schedule's \"settings\"); options override it.")
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors.")
 @_setting_options
-def plot(file, kind, interval, output, size_text, convention, settings_file, quiet, **opts):
+def plot(file: Optional[str], kind: str, interval: Optional[int], output: str, size_text: Optional[str],
+         convention: str, settings_file: Optional[str], quiet: bool, **opts: OptionValue) -> None:
     """Plot one stage of a conversion for a person to look at (PNG)."""
     import monaca
 
     from . import plots
 
     settings = _settings_from(opts, settings_file)
-    kwargs = {}
+    kwargs: _SizeArg = {}
     if size_text:
         try:
-            kwargs["size"] = tuple(int(v) for v in size_text.lower().split("x"))
-            assert len(kwargs["size"]) == 2
+            size = tuple(int(v) for v in size_text.lower().split("x"))
+            assert len(size) == 2
+            kwargs["size"] = (size[0], size[1])
         except (ValueError, AssertionError):
             raise errors.SettingsError(f"size: expected WIDTHxHEIGHT in pixels, got {size_text!r}", "size") from None
     motion, name = _load(file, convention)
@@ -421,7 +441,8 @@ def plot(file, kind, interval, output, size_text, convention, settings_file, qui
               help="A JSON file of settings (as in a schedule's \"settings\"); options override it.")
 @click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors (the failures).")
 @_setting_options
-def batch(in_dir, out_dir, out_format, workers, force, summary_path, settings_file, quiet, **opts):
+def batch(in_dir: str, out_dir: str, out_format: str, workers: Optional[int], force: bool, summary_path: Optional[str],
+          settings_file: Optional[str], quiet: bool, **opts: OptionValue) -> None:
     """Convert every BVH below IN_DIR in parallel processes.
 
     Writes the converted motion (in --format) and the schedule per clip, mirroring the input

@@ -23,10 +23,11 @@ Curve kinds:
 
 from __future__ import annotations
 
-from typing import Optional
+from typing import Callable, Optional, Union
 
 import numpy as np
 
+from ._typing import ArrayLike, FloatArray
 from . import _core
 from .errors import SettingsError
 
@@ -44,7 +45,7 @@ class Curve:
         InputError: a non-finite point.
     """
 
-    def __init__(self, knots, points, kind: str = "natural_cubic") -> None:
+    def __init__(self, knots: ArrayLike, points: ArrayLike, kind: str = "natural_cubic") -> None:
         pts = np.ascontiguousarray(points, dtype=np.float64)
         if pts.ndim != 2 or pts.shape[1] not in (2, 3):
             raise SettingsError(
@@ -58,11 +59,11 @@ class Curve:
         return self._curve.kind
 
     @property
-    def knots(self) -> np.ndarray:
+    def knots(self) -> FloatArray:
         return self._curve.knots
 
     @property
-    def points(self) -> np.ndarray:
+    def points(self) -> FloatArray:
         return self._curve.points
 
     @property
@@ -73,36 +74,36 @@ class Curve:
     def num_segments(self) -> int:
         return self._curve.num_segments
 
-    def _per_point(self, t, order: int) -> np.ndarray:
+    def _per_point(self, t: ArrayLike, order: int) -> FloatArray:
         ts = np.asarray(t, dtype=np.float64)
         out = self._curve.evaluate(ts.reshape(-1), order)
         return out.reshape(ts.shape + (self.dim,))
 
-    def _per_time(self, fn, t):
+    def _per_time(self, fn: Callable[[FloatArray], FloatArray], t: ArrayLike) -> Union[float, FloatArray]:
         ts = np.asarray(t, dtype=np.float64)
         out = fn(ts.reshape(-1)).reshape(ts.shape)
         return float(out) if out.ndim == 0 else out
 
-    def evaluate(self, t, order: int = 0) -> np.ndarray:
+    def evaluate(self, t: ArrayLike, order: int = 0) -> FloatArray:
         """Position (``order=0``) or its first/second derivative with respect to frame time
         at ``t`` (scalar or array); the result has shape ``t.shape + (dim,)``."""
         return self._per_point(t, order)
 
     __call__ = evaluate
 
-    def derivative(self, t) -> np.ndarray:
+    def derivative(self, t: ArrayLike) -> FloatArray:
         """d/dt at ``t``."""
         return self._per_point(t, 1)
 
-    def second_derivative(self, t) -> np.ndarray:
+    def second_derivative(self, t: ArrayLike) -> FloatArray:
         """d²/dt² at ``t``."""
         return self._per_point(t, 2)
 
-    def speed(self, t):
+    def speed(self, t: ArrayLike) -> Union[float, FloatArray]:
         """|dP/dt| at ``t`` (float for a scalar ``t``)."""
         return self._per_time(self._curve.speed, t)
 
-    def curvature(self, t):
+    def curvature(self, t: ArrayLike) -> Union[float, FloatArray]:
         """Unsigned curvature (1 / radius) at ``t``; 0 where the speed is 0."""
         return self._per_time(self._curve.curvature, t)
 
@@ -111,7 +112,7 @@ class Curve:
         relative error estimate below 1e-12)."""
         return float(self._curve.segment_length(int(i)))
 
-    def segment_lengths(self) -> np.ndarray:
+    def segment_lengths(self) -> FloatArray:
         """All segment lengths, shape ``(num_segments,)``."""
         return self._curve.segment_lengths()
 
@@ -123,7 +124,7 @@ class Curve:
         return f"Curve(kind={self.kind!r}, dim={self.dim}, num_segments={self.num_segments})"
 
 
-def dtw_distance(a, b, window: Optional[int] = None) -> float:
+def dtw_distance(a: ArrayLike, b: ArrayLike, window: Optional[int] = None) -> float:
     """DTW distance between two sequences of frames, as ``dtaidistance.dtw_ndim.distance``
     defines it: the square root of the least sum of squared Euclidean frame distances
     along a warping path.

@@ -13,11 +13,13 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import List, Optional, Tuple
+from typing import Any, List, Mapping, Optional, Tuple
 
 import numpy as np
 
+from ._typing import FloatArray
 from . import _core
+from ._core import Motion
 from .errors import SettingsError
 
 _DEFAULTS = _core.defect_settings_defaults()
@@ -73,16 +75,16 @@ class DefectReport:
     takes: List[Tuple[int, int]]
     spikes: List[Tuple[int, int]]
     holds: List[Tuple[int, int]]
-    jump_thresholds: np.ndarray
+    jump_thresholds: FloatArray
 
 
-def defect_from_dict(d) -> Defect:
+def defect_from_dict(d: Mapping[str, Any]) -> Defect:
     return Defect(str(d["kind"]), (int(d["frames"][0]), int(d["frames"][1])), str(d["action"]),
                   int(d.get("joint", -1)), float(d.get("size", 0.0)))
 
 
-def detect_defects(motion, settings: Optional[DefectSettings] = None, *, first_frame: int = 0,
-                   **overrides) -> DefectReport:
+def detect_defects(motion: Motion, settings: Optional[DefectSettings] = None, *, first_frame: int = 0,
+                   **overrides: Any) -> DefectReport:
     """The defects of a :class:`monaca.Motion` at its own rate.
 
     ``first_frame``: frames before it are left out (1 for a synthetic T-pose frame 0, which

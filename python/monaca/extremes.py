@@ -13,10 +13,11 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
-from typing import Iterable, List, Optional, Sequence, Tuple
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
+from ._typing import ArrayLike, FloatArray
 from . import _core
 from .errors import SettingsError
 
@@ -57,12 +58,12 @@ class Extreme:
     selected: bool = False
 
 
-def extreme_from_dict(d) -> Extreme:
+def extreme_from_dict(d: Mapping[str, Any]) -> Extreme:
     return Extreme(int(d["frame"]), int(d["joint"]), bool(d["apex"]), float(d["prominence"]),
                    float(d["value"]), bool(d.get("selected", False)))
 
 
-def _settings(settings: Optional[ExtremeSettings], overrides) -> dict:
+def _settings(settings: Optional[ExtremeSettings], overrides: Mapping[str, Any]) -> Dict[str, Any]:
     if settings is None:
         settings = ExtremeSettings()
     names = {f.name for f in dataclasses.fields(ExtremeSettings)}
@@ -73,9 +74,9 @@ def _settings(settings: Optional[ExtremeSettings], overrides) -> dict:
     return dataclasses.asdict(dataclasses.replace(settings, **overrides))
 
 
-def limb_extremes(world, fps: float, height: float, limbs: Sequence[int], hips: int,
+def limb_extremes(world: ArrayLike, fps: float, height: float, limbs: Sequence[int], hips: int,
                   frames: Optional[Tuple[int, int]] = None, settings: Optional[ExtremeSettings] = None,
-                  **overrides) -> List[Extreme]:
+                  **overrides: Any) -> List[Extreme]:
     """Limb extremes of world positions ``(F, J, 3)``: peaks of each limb joint's distance
     from ``hips`` with prominence ``>= prominence * height``, ``separation`` apart per limb,
     within ``frames`` (inclusive; default the whole clip). Sorted by frame."""
@@ -86,9 +87,9 @@ def limb_extremes(world, fps: float, height: float, limbs: Sequence[int], hips: 
     return [extreme_from_dict(d) for d in out]
 
 
-def root_apexes(world, fps: float, height: float, hips: int, frames: Optional[Tuple[int, int]] = None,
+def root_apexes(world: ArrayLike, fps: float, height: float, hips: int, frames: Optional[Tuple[int, int]] = None,
                 contacts: Iterable[Iterable[Tuple[int, int]]] = (), settings: Optional[ExtremeSettings] = None,
-                **overrides) -> List[Extreme]:
+                **overrides: Any) -> List[Extreme]:
     """Root apexes: peaks of the hips' height with prominence ``>= apex_prominence * height``
     at frames in none of the ``contacts`` spans (one list of ``(first, last)`` per foot)."""
     world = np.ascontiguousarray(world, dtype=np.float64)
@@ -99,7 +100,7 @@ def root_apexes(world, fps: float, height: float, hips: int, frames: Optional[Tu
     return [extreme_from_dict(d) for d in out]
 
 
-def peak_prominences(x, peaks: Sequence[int]) -> np.ndarray:
+def peak_prominences(x: ArrayLike, peaks: Sequence[int]) -> FloatArray:
     """Topographic prominences of local maxima ``peaks`` of ``x`` without a window, as
     ``scipy.signal.peak_prominences(x, peaks)``."""
     return np.asarray(_core.peak_prominences([float(v) for v in np.asarray(x, dtype=np.float64)],

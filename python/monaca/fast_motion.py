@@ -12,6 +12,7 @@ from typing import Optional, Tuple
 
 import numpy as np
 
+from ._typing import ArrayLike, FloatArray, IntArray
 from . import _core
 from .partition import InbetweenSettings, _positions, _settings, _weights
 
@@ -34,11 +35,11 @@ class FastMotionResult:
         passes: the solver's programme passes.
     """
 
-    frames: np.ndarray
-    distances: np.ndarray
+    frames: IntArray
+    distances: FloatArray
     omitted: Tuple[int, int]
     omitted_segment: int
-    obake: np.ndarray
+    obake: IntArray
     omitted_share: float
     count: int
     requested: int
@@ -48,8 +49,8 @@ class FastMotionResult:
     passes: int
 
 
-def apply_fast_motion(interval, count: int, *, omission: float = 0.5, obake: int = 1,
-                      settings: Optional[InbetweenSettings] = None, weights=None,
+def apply_fast_motion(interval: ArrayLike, count: int, *, omission: float = 0.5, obake: int = 1,
+                      settings: Optional[InbetweenSettings] = None, weights: Optional[ArrayLike] = None,
                       fastest: Optional[int] = None) -> FastMotionResult:
     """The fast rule on one interval's ``(N + 1, J, 2)`` trajectories with ``count``
     in-betweens (obake on top): Eq. (3)'s ``omission`` share in [0, 1), ``obake`` per span in

@@ -13,14 +13,17 @@ frame, hold, interval and cut, and the schedule's id (the SHA-256 of the schedul
 from __future__ import annotations
 
 import os
-from typing import Any, Union
+from typing import TYPE_CHECKING, Union
 
 from . import _core
+
+if TYPE_CHECKING:
+    from .pipeline import ConversionResult
 
 PathLike = Union[str, "os.PathLike[str]"]
 
 
-def format_gltf(result: Any, *, binary: bool = True, mesh: bool = True, scale: float = 1.0) -> bytes:
+def format_gltf(result: ConversionResult, *, binary: bool = True, mesh: bool = True, scale: float = 1.0) -> bytes:
     """The glTF asset of a conversion as bytes: GLB (``binary=True``) or glTF JSON text with
     its buffer embedded as a data URI.
 
@@ -38,14 +41,14 @@ def format_gltf(result: Any, *, binary: bool = True, mesh: bool = True, scale: f
     return _core.format_gltf(result.drawings, result.schedule.to_json(), bool(binary), bool(mesh), float(scale))
 
 
-def write_gltf(result: Any, path: PathLike, *, mesh: bool = True, scale: float = 1.0) -> None:
+def write_gltf(result: ConversionResult, path: PathLike, *, mesh: bool = True, scale: float = 1.0) -> None:
     """Writes the glTF asset of a conversion atomically (temporary file, then rename). The
     extension chooses the container: ``.glb`` binary, ``.gltf`` JSON; any other is a
     SettingsError. See :func:`format_gltf` for the arguments."""
     _core.write_gltf(result.drawings, result.schedule.to_json(), os.fspath(path), bool(mesh), float(scale))
 
 
-def read_gltf(path: PathLike, *, fps: float = 0.0, skin: int = 0, animation: int = 0):
+def read_gltf(path: PathLike, *, fps: float = 0.0, skin: int = 0, animation: int = 0) -> _core.Motion:
     """Reads a skinned animation from a .glb or .gltf file into a :class:`monaca.Motion`
     (any of the outputs then: ``monaca convert clip.glb -o clip.usdc``).
 

@@ -43,10 +43,11 @@ Readings of the paper (each a decision):
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-from typing import List, Optional, Sequence, Tuple
+from typing import Any, Iterable, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from ._typing import ArrayLike, FloatArray, IntArray
 from . import _core
 
 SPACINGS = ("tsume", "even")
@@ -125,9 +126,9 @@ class InbetweenResult:
             fixed count was above the slots).
     """
 
-    frames: np.ndarray
-    inbetweens: np.ndarray
-    distances: np.ndarray
+    frames: IntArray
+    inbetweens: IntArray
+    distances: FloatArray
     fastest_frame: int
     fastest_segment: int
     count: int
@@ -150,7 +151,7 @@ class InbetweenResult:
     cap_hit: bool
 
     @classmethod
-    def _from_core(cls, r) -> "InbetweenResult":
+    def _from_core(cls, r: _core.InbetweenResult) -> "InbetweenResult":
         return cls(**{name: getattr(r, name) for name in _RESULT_FIELDS})
 
 
@@ -160,7 +161,7 @@ _SETTINGS_FIELDS = tuple(f.name for f in fields(InbetweenSettings))
 _RESULT_FIELDS = tuple(f.name for f in fields(InbetweenResult))
 
 
-def _positions(a, what: str) -> np.ndarray:
+def _positions(a: ArrayLike, what: str) -> FloatArray:
     arr = np.ascontiguousarray(a, dtype=np.float64)
     if arr.ndim != 3 or arr.shape[2] != 2:
         from .errors import SettingsError
@@ -169,31 +170,31 @@ def _positions(a, what: str) -> np.ndarray:
     return arr
 
 
-def _weights(weights) -> Optional[np.ndarray]:
+def _weights(weights: Optional[ArrayLike]) -> Optional[FloatArray]:
     return None if weights is None else np.ascontiguousarray(weights, dtype=np.float64).reshape(-1)
 
 
-def _settings(settings: Optional[InbetweenSettings], **overrides) -> "_core.InbetweenSettings":
+def _settings(settings: Optional[InbetweenSettings], **overrides: Any) -> "_core.InbetweenSettings":
     s = settings if settings is not None else InbetweenSettings()
     if overrides:
         s = InbetweenSettings(**{**{f.name: getattr(s, f.name) for f in fields(s)}, **overrides})
     return s.to_core()
 
 
-def joint_entropy(clip) -> np.ndarray:
+def joint_entropy(clip: ArrayLike) -> FloatArray:
     """H_j in [0, 1] of every joint over a whole clip's ``(F, J, 2)`` positions: the
     normalized Shannon entropy of its per-frame 2D speeds read as a distribution over frames
     (1 = moves at constant speed, low = moves in bursts; a joint that never moves gets 1)."""
     return np.asarray(_core.joint_entropy(_positions(clip, "clip")))
 
 
-def joint_weighting(clip, keyframes: Sequence[int]) -> Tuple[np.ndarray, np.ndarray]:
+def joint_weighting(clip: ArrayLike, keyframes: Sequence[int]) -> Tuple[FloatArray, FloatArray]:
     """``(entropy, mean_interval_path)`` for a clip cut at ``keyframes`` (frames of ``clip``,
     strictly increasing): H_j and each joint's mean raw 2D path per key interval."""
     return _core.joint_weighting(_positions(clip, "clip"), [int(k) for k in keyframes])
 
 
-def joint_weights(interval, entropy, mean_interval_path) -> np.ndarray:
+def joint_weights(interval: ArrayLike, entropy: ArrayLike, mean_interval_path: ArrayLike) -> FloatArray:
     """``W_j = A_j ** (1 - H_j)`` for one interval, ``A_j`` = its path here over
     ``mean_interval_path[j]``; 0 for a joint that does not move in the interval."""
     return np.asarray(
@@ -205,49 +206,49 @@ def joint_weights(interval, entropy, mean_interval_path) -> np.ndarray:
     )
 
 
-def interval_speed(interval) -> np.ndarray:
+def interval_speed(interval: ArrayLike) -> FloatArray:
     """Per-frame weighted 2D speed (units of H per frame; sigmoid joint weighting of spec
     §3.1, unfiltered); frame 0 repeats frame 1."""
     return np.asarray(_core.interval_speed(_positions(interval, "interval")))
 
 
-def fastest_frame(interval) -> int:
+def fastest_frame(interval: ArrayLike) -> int:
     """k_h in [1, N]: the frame of maximum :func:`interval_speed` (first on ties)."""
     return int(_core.fastest_frame(_positions(interval, "interval")))
 
 
-def segment_distances(interval, frames: Sequence[int], curve: str = "natural_cubic", weights=None) -> np.ndarray:
+def segment_distances(interval: ArrayLike, frames: Sequence[int], curve: str = "natural_cubic", weights: Optional[ArrayLike] = None) -> FloatArray:
     """Algorithm 1: D per segment of the chosen ``frames`` (``0 … N``, strictly increasing)."""
     return np.asarray(
         _core.segment_distances(_positions(interval, "interval"), [int(f) for f in frames], curve, _weights(weights))
     )
 
 
-def rebuild_trajectories(interval, frames: Sequence[int], curve: str = "natural_cubic") -> np.ndarray:
+def rebuild_trajectories(interval: ArrayLike, frames: Sequence[int], curve: str = "natural_cubic") -> FloatArray:
     """The curves through the chosen frames sampled at every frame: ``(N + 1, J, 2)``."""
     return _core.rebuild_trajectories(_positions(interval, "interval"), [int(f) for f in frames], curve)
 
 
-def rebuild_error(interval, frames: Sequence[int], curve: str = "natural_cubic", dtw_window: int = 0) -> float:
+def rebuild_error(interval: ArrayLike, frames: Sequence[int], curve: str = "natural_cubic", dtw_window: int = 0) -> float:
     """The automatic count's error: DTW(original, rebuilt) / sqrt((N + 1) J), units of H."""
     return float(
         _core.rebuild_error(_positions(interval, "interval"), [int(f) for f in frames], curve, int(dtw_window))
     )
 
 
-def spacing_conditions(distances, segment: int) -> Tuple[bool, bool]:
+def spacing_conditions(distances: Iterable[float], segment: int) -> Tuple[bool, bool]:
     """(C1, C2) of D per segment with the fastest step in ``segment``."""
     c1, c2 = _core.spacing_conditions([float(d) for d in distances], int(segment))
     return bool(c1), bool(c2)
 
 
-def adjacent_ratio(distances) -> float:
+def adjacent_ratio(distances: Iterable[float]) -> float:
     """Eq. (2)'s "not extreme" measure: the largest ratio of adjacent segments' D."""
     return float(_core.adjacent_ratio([float(d) for d in distances]))
 
 
-def partition_tsume(interval, count: int, settings: Optional[InbetweenSettings] = None, *,
-                    weights=None, fastest: Optional[int] = None) -> InbetweenResult:
+def partition_tsume(interval: ArrayLike, count: int, settings: Optional[InbetweenSettings] = None, *,
+                    weights: Optional[ArrayLike] = None, fastest: Optional[int] = None) -> InbetweenResult:
     """Tsume-wari with ``count`` in-betweens (see the module docstring).
 
     Raises:
@@ -259,16 +260,16 @@ def partition_tsume(interval, count: int, settings: Optional[InbetweenSettings] 
     return InbetweenResult._from_core(r)
 
 
-def partition_even(interval, count: int, settings: Optional[InbetweenSettings] = None, *,
-                   weights=None, fastest: Optional[int] = None) -> InbetweenResult:
+def partition_even(interval: ArrayLike, count: int, settings: Optional[InbetweenSettings] = None, *,
+                   weights: Optional[ArrayLike] = None, fastest: Optional[int] = None) -> InbetweenResult:
     """Even spacing (kin-tou-wari) with ``count`` in-betweens."""
     r = _core.partition_even(_positions(interval, "interval"), int(count), _settings(settings),
                              _weights(weights), -1 if fastest is None else int(fastest))
     return InbetweenResult._from_core(r)
 
 
-def measure_inbetweens(interval, frames: Sequence[int], settings: Optional[InbetweenSettings] = None, *,
-                       weights=None, fastest: Optional[int] = None) -> InbetweenResult:
+def measure_inbetweens(interval: ArrayLike, frames: Sequence[int], settings: Optional[InbetweenSettings] = None, *,
+                       weights: Optional[ArrayLike] = None, fastest: Optional[int] = None) -> InbetweenResult:
     """The result fields (D, C1/C2, adjacent ratio, stepped error) of a given placement
     ``frames`` (local, ``0 … N``, strictly increasing), e.g. a baseline's."""
     r = _core.measure_inbetweens(_positions(interval, "interval"), [int(f) for f in frames], _settings(settings),
@@ -276,8 +277,8 @@ def measure_inbetweens(interval, frames: Sequence[int], settings: Optional[Inbet
     return InbetweenResult._from_core(r)
 
 
-def count_inbetweens(interval, max_count: Optional[int] = None, settings: Optional[InbetweenSettings] = None, *,
-                     weights=None, fastest: Optional[int] = None) -> Tuple[int, float, bool, bool]:
+def count_inbetweens(interval: ArrayLike, max_count: Optional[int] = None, settings: Optional[InbetweenSettings] = None, *,
+                     weights: Optional[ArrayLike] = None, fastest: Optional[int] = None) -> Tuple[int, float, bool, bool]:
     """The count :func:`choose_inbetweens` would choose, without placing it:
     ``(count, dtw_error, cap_hit, still)``."""
     c, e, cap, still = _core.count_inbetweens(_positions(interval, "interval"),
@@ -286,8 +287,8 @@ def count_inbetweens(interval, max_count: Optional[int] = None, settings: Option
     return int(c), float(e), bool(cap), bool(still)
 
 
-def choose_inbetweens(interval, max_count: Optional[int] = None, settings: Optional[InbetweenSettings] = None, *,
-                      weights=None, fastest: Optional[int] = None) -> InbetweenResult:
+def choose_inbetweens(interval: ArrayLike, max_count: Optional[int] = None, settings: Optional[InbetweenSettings] = None, *,
+                      weights: Optional[ArrayLike] = None, fastest: Optional[int] = None) -> InbetweenResult:
     """The in-betweens of one interval as ``settings`` ask: a fixed ``count`` or the
     automatic count (see the module docstring). ``max_count`` is the number of koma slots
     the interval has for in-betweens (``None`` = no limit beyond N − 1)."""

@@ -15,7 +15,9 @@ from typing import Any, Dict, Iterator, List, Mapping, Optional
 
 import numpy as np
 
+from ._typing import FloatArray
 from . import _core
+from ._core import Motion
 from .errors import SettingsError
 from .schedule import Schedule
 
@@ -144,7 +146,7 @@ class ConversionResult:
     working: Any
     analysis: Dict[str, Any] = field(default_factory=dict)
 
-    def interval_projection(self, interval: int) -> np.ndarray:
+    def interval_projection(self, interval: int) -> FloatArray:
         """Key interval ``interval``'s 2D trajectories, ``(N + 1, J, 2)`` in units of H, as the
         in-between stage measured them: every frame through the interval's own camera. (In
         ``analysis["projected"]`` the end key is the next interval's start, seen through the
@@ -153,7 +155,7 @@ class ConversionResult:
         return interval_projection(self.analysis, interval, iv.start, iv.end)
 
 
-def interval_projection(analysis: Mapping[str, Any], interval: int, start: int, end: int) -> np.ndarray:
+def interval_projection(analysis: Mapping[str, Any], interval: int, start: int, end: int) -> FloatArray:
     """Key interval ``interval`` (source frames ``start..end``) of a conversion's ``analysis``
     as the in-between stage measured it: ``analysis["projected"]`` over the frames, its end
     key replaced by ``analysis["interval_ends"][interval]`` (that frame through this
@@ -165,7 +167,7 @@ def interval_projection(analysis: Mapping[str, Any], interval: int, start: int, 
     return out
 
 
-def convert(motion, settings: Optional[Settings] = None, *, source_path: str = "", threads: int = 0,
+def convert(motion: Motion, settings: Optional[Settings] = None, *, source_path: str = "", threads: int = 0,
             **overrides: Any) -> ConversionResult:
     """Converts a motion into limited animation on the koma grid (every stage of the paper).
 

@@ -34,13 +34,26 @@ from __future__ import annotations
 
 import os
 from dataclasses import asdict, dataclass
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from types import ModuleType
+from typing import TYPE_CHECKING, Any, Dict, Iterable, List, Mapping, Optional, Sequence, Set, Tuple, Union, cast
 
 import numpy as np
 
+from ._typing import FloatArray, IntArray
 from .errors import SettingsError
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Patch
+
+    from ._core import Motion, RoleMap
+    from .pipeline import ConversionResult
+    from .schedule import Cut, CutCamera, Drawing, Schedule
+
 PathLike = Union[str, "os.PathLike[str]"]
+#: One result, results by label, or a sequence of results or (label, result) pairs.
+Results = Union["ConversionResult", Mapping[str, "ConversionResult"],
+                Iterable[Union["ConversionResult", Tuple[str, "ConversionResult"]]]]
 
 #: Labels of the methods (``convert(method=...)``) in pictures and videos.
 METHOD_LABELS: Dict[str, str] = {
@@ -84,16 +97,16 @@ class StickFigure:
         hips: the hips joint.
     """
 
-    joints: np.ndarray
-    bones: np.ndarray
-    sides: np.ndarray
-    joint_sides: np.ndarray
+    joints: IntArray
+    bones: IntArray
+    sides: IntArray
+    joint_sides: IntArray
     head: int
     neck: int
     hips: int
 
 
-def stick_figure(motion, roles=None) -> StickFigure:
+def stick_figure(motion: Motion, roles: Optional[RoleMap] = None) -> StickFigure:
     """The stick figure of ``motion``'s skeleton (``roles``: a :class:`monaca.RoleMap`,
     detected when None). Raises RoleError when roles cannot be detected."""
     import monaca
@@ -123,8 +136,9 @@ def stick_figure(motion, roles=None) -> StickFigure:
             toe = max(kids, key=lambda k: float(np.linalg.norm(positions[k] - positions[ankle])))
             keep.add(toe)
 
-    def subtree(root: int) -> set:
-        out, todo = set(), [root]
+    def subtree(root: int) -> Set[int]:
+        out: Set[int] = set()
+        todo = [root]
         while todo:
             j = todo.pop()
             out.add(j)
@@ -152,21 +166,21 @@ def stick_figure(motion, roles=None) -> StickFigure:
     )
 
 
-def floor_height(motion) -> float:
+def floor_height(motion: Motion) -> float:
     """The floor's Y: the 1st percentile over frames of the lowest joint (robust to a stray
     frame; a jump lifts the lowest joint, the floor stays)."""
     lows = motion.world_positions()[:, :, 1].min(axis=1)
     return float(np.percentile(lows, 1.0))
 
 
-def camera_dict(camera) -> Dict[str, Any]:
+def camera_dict(camera: Union[CutCamera, Mapping[str, Any]]) -> Dict[str, Any]:
     """A schedule's :class:`~monaca.schedule.CutCamera` (or a mapping) as the dict that
     :func:`monaca.view.project` takes."""
     d = asdict(camera) if not isinstance(camera, Mapping) else dict(camera)
     return {k: (list(v) if isinstance(v, tuple) else v) for k, v in d.items()}
 
 
-def view_half_extent(camera, height: float) -> float:
+def view_half_extent(camera: Union[CutCamera, Mapping[str, Any]], height: float) -> float:
     """Half the camera's view across the frame's shorter side on the plane through its
     target, in units of H (the units of :func:`monaca.view.project`)."""
     c = camera_dict(camera)
@@ -176,7 +190,7 @@ def view_half_extent(camera, height: float) -> float:
     return dist * float(np.tan(np.radians(float(c["fov_deg"])) / 2.0)) / height
 
 
-def project_by_cut(positions: np.ndarray, cut_of: np.ndarray, cuts, height: float) -> np.ndarray:
+def project_by_cut(positions: FloatArray, cut_of: IntArray, cuts: Sequence[Cut], height: float) -> FloatArray:
     """Projects poses ``(N, J, 3)``, pose i through ``cuts[cut_of[i]].camera``, to
     ``(N, J, 2)`` in units of H."""
     from .view import project
@@ -188,17 +202,17 @@ def project_by_cut(positions: np.ndarray, cut_of: np.ndarray, cuts, height: floa
     return out
 
 
-def floor_point_2d(camera, floor: float, height: float) -> np.ndarray:
+def floor_point_2d(camera: Union[CutCamera, Mapping[str, Any]], floor: float, height: float) -> FloatArray:
     """The 2D point (units of H) of the floor below the camera's target."""
     from .view import project
 
     c = camera_dict(camera)
     p = np.array(c["target"], dtype=np.float64)
     p[1] = floor
-    return project(p.reshape(1, 1, 3), c, height)[0, 0]
+    return np.asarray(project(p.reshape(1, 1, 3), c, height)[0, 0], dtype=np.float64)
 
 
-def ghost_source_frames(schedule, drawing, count: int = 4) -> List[int]:
+def ghost_source_frames(schedule: Schedule, drawing: Drawing, count: int = 4) -> List[int]:
     """For an obake drawing: source frames of afterimages spread over its interval's
     omitted span (the motion the ghost stands for, paper §5.3 (b)); [] otherwise."""
     if drawing.role != "obake":
@@ -217,7 +231,7 @@ def method_label(method: str) -> str:
 # --- helpers ------------------------------------------------------------------------------
 
 
-def _pyplot():
+def _pyplot() -> ModuleType:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -233,7 +247,7 @@ def _check_size(size: Tuple[int, int]) -> Tuple[int, int]:
     return w, h
 
 
-def _save(fig, path: PathLike, dpi: float) -> Tuple[int, int]:
+def _save(fig: Figure, path: PathLike, dpi: float) -> Tuple[int, int]:
     """Writes the PNG atomically and returns its size in pixels."""
     plt = _pyplot()
     path = os.fspath(path)
@@ -259,7 +273,7 @@ def _rgb(c: Tuple[int, int, int], alpha: float = 1.0) -> Tuple[float, float, flo
     return (c[0] / 255.0, c[1] / 255.0, c[2] / 255.0, alpha)
 
 
-def _interval_index(result, interval: Optional[int]) -> int:
+def _interval_index(result: ConversionResult, interval: Optional[int]) -> int:
     ivs = result.schedule.intervals
     if not ivs:
         raise SettingsError("interval: the conversion has no key interval", "interval")
@@ -270,7 +284,7 @@ def _interval_index(result, interval: Optional[int]) -> int:
     return int(interval)
 
 
-def default_interval(result) -> int:
+def default_interval(result: ConversionResult) -> int:
     """The key interval the pictures show when none is named: the one with the most
     in-betweens among those whose fastest frame lies in an inner segment (so the spacing
     can shrink toward both keys, as in Figure 2), else the one with the most in-betweens."""
@@ -286,7 +300,7 @@ def default_interval(result) -> int:
     return max(range(len(ivs)), key=lambda i: (inner(i), len(ivs[i].inbetweens), -i))
 
 
-def _clip_name(result) -> str:
+def _clip_name(result: ConversionResult) -> str:
     path = result.schedule.source.path
     return os.path.basename(path) if path and not path.startswith("<") else "synthetic clip"
 
@@ -294,7 +308,7 @@ def _clip_name(result) -> str:
 # --- speed graph --------------------------------------------------------------------------
 
 
-def speed_graph(result, path: PathLike, *, size: Tuple[int, int] = (1200, 520), title: str = "",
+def speed_graph(result: ConversionResult, path: PathLike, *, size: Tuple[int, int] = (1200, 520), title: str = "",
                 dpi: float = 100.0) -> Dict[str, Any]:
     """The speed distribution with candidates, strengths, key poses and foot contacts.
 
@@ -341,7 +355,10 @@ def speed_graph(result, path: PathLike, *, size: Tuple[int, int] = (1200, 520), 
     for k in keys:
         ax.axvline(k, color="#d62728", lw=1.2 if k not in fixed else 2.0,
                    ls="--" if k not in fixed else "-", alpha=0.85, zorder=1.5)
-    sel_x, sel_y, off_x, off_y = [], [], [], []
+    sel_x: List[float] = []
+    sel_y: List[float] = []
+    off_x: List[float] = []
+    off_y: List[float] = []
     for c in cands:
         k = int(c["frame"])
         y = float(filt[k])
@@ -412,7 +429,7 @@ def speed_graph(result, path: PathLike, *, size: Tuple[int, int] = (1200, 520), 
 # --- Figure 2 -----------------------------------------------------------------------------
 
 
-def _interval_frames(result, i: int) -> Tuple[List[int], Dict[str, Any]]:
+def _interval_frames(result: ConversionResult, i: int) -> Tuple[List[int], Dict[str, Any]]:
     """The chosen source frames of interval i (keys and in-betweens) and its analysis."""
     iv = result.schedule.intervals[i]
     info = result.analysis["inbetweens"][i] if i < len(result.analysis.get("inbetweens", [])) else {}
@@ -420,7 +437,7 @@ def _interval_frames(result, i: int) -> Tuple[List[int], Dict[str, Any]]:
     return frames, info
 
 
-def trajectory_plot(result, path: PathLike, interval: Optional[int] = None, *,
+def trajectory_plot(result: ConversionResult, path: PathLike, interval: Optional[int] = None, *,
                     size: Tuple[int, int] = (900, 800), joints: Optional[Sequence[str]] = None,
                     samples: int = 24, title: str = "", dpi: float = 100.0) -> Dict[str, Any]:
     """Figure 2 for one key interval (default: the one with the most in-betweens).
@@ -513,7 +530,7 @@ def trajectory_plot(result, path: PathLike, interval: Optional[int] = None, *,
 # --- spacing chart ------------------------------------------------------------------------
 
 
-def spacing_chart(result, path: PathLike, interval: Optional[int] = None, *,
+def spacing_chart(result: ConversionResult, path: PathLike, interval: Optional[int] = None, *,
                   size: Tuple[int, int] = (1000, 600), title: str = "", dpi: float = 100.0) -> Dict[str, Any]:
     """D per segment of one key interval (default: the one with the most in-betweens).
 
@@ -619,12 +636,12 @@ def spacing_chart(result, path: PathLike, interval: Optional[int] = None, *,
 # --- contact sheet ------------------------------------------------------------------------
 
 
-def _as_rows(results) -> List[Tuple[str, Any]]:
+def _as_rows(results: Results) -> List[Tuple[str, ConversionResult]]:
     if isinstance(results, Mapping):
         return [(str(k), v) for k, v in results.items()]
     if hasattr(results, "schedule"):
-        return [(method_label(results.schedule.method), results)]
-    rows = []
+        return [(method_label(results.schedule.method), cast("ConversionResult", results))]
+    rows: List[Tuple[str, ConversionResult]] = []
     for item in results:
         if isinstance(item, tuple):
             rows.append((str(item[0]), item[1]))
@@ -633,7 +650,7 @@ def _as_rows(results) -> List[Tuple[str, Any]]:
     return rows
 
 
-def contact_sheet(results, path: PathLike, *, columns: int = 20, cell: Tuple[int, int] = (72, 112),
+def contact_sheet(results: Results, path: PathLike, *, columns: int = 20, cell: Tuple[int, int] = (72, 112),
                   intervals: Optional[Tuple[int, int]] = None, title: str = "",
                   dpi: float = 100.0) -> Dict[str, Any]:
     """The drawings in order as stick figures, one row per method.
@@ -694,7 +711,7 @@ def contact_sheet(results, path: PathLike, *, columns: int = 20, cell: Tuple[int
         prepared.append((label, items))
 
     # columns aligned per key interval: interval i gets the most drawings any row has in it
-    width_of = {}
+    width_of: Dict[int, int] = {}
     for _, items in prepared:
         counts: Dict[int, int] = {}
         for d, _, _ in items:
@@ -735,8 +752,10 @@ def contact_sheet(results, path: PathLike, *, columns: int = 20, cell: Tuple[int
     ax.axis("off")
 
     segs, cols, widths = [], [], []
-    jx, jy, jc, js = [], [], [], []
-    patches = []
+    jx: List[float] = []
+    jy: List[float] = []
+    jc: List[Tuple[float, float, float, float]] = []
+    patches: List[Patch] = []
     cells_meta: List[List[Tuple[int, int, int, str]]] = []
     lw_bone = max(0.8, px_per_h * 0.026 * 72 / dpi)
     counters: List[Dict[int, int]] = [dict() for _ in prepared]

@@ -46,12 +46,17 @@ from __future__ import annotations
 import dataclasses
 import os
 from dataclasses import dataclass
-from typing import Iterable, List, Optional, Sequence, Tuple, Union
+from typing import TYPE_CHECKING, Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union, cast
 
 import numpy as np
 
+from ._typing import ArrayLike, BoolArray, FloatArray
 from . import _core
+from ._core import Motion
 from .errors import SettingsError
+
+if TYPE_CHECKING:
+    from .analysis import FootContacts
 
 _DEFAULTS = _core.pose_edit_settings_defaults()
 
@@ -125,7 +130,7 @@ class TwistPlan:
     ``above_deviation_bound`` says it exceeds B."""
 
     kind: str
-    twist: np.ndarray
+    twist: FloatArray
     changing: List[int]
     smallest_change: float
     changes: int
@@ -162,15 +167,15 @@ class PoseEditResult:
     """
 
     motion: _core.Motion
-    twist_original: np.ndarray
-    twist: np.ndarray
-    yaw_correction: np.ndarray
-    pinned: np.ndarray
-    contact: np.ndarray
-    reached: np.ndarray
-    pole_fallback: np.ndarray
-    target: np.ndarray
-    error: np.ndarray
+    twist_original: FloatArray
+    twist: FloatArray
+    yaw_correction: FloatArray
+    pinned: BoolArray
+    contact: BoolArray
+    reached: BoolArray
+    pole_fallback: BoolArray
+    target: FloatArray
+    error: FloatArray
     intervals: List[IntervalEdit]
     forced_intervals: List[int]
     unreachable: int
@@ -183,16 +188,16 @@ class TwoBoneIkResult:
     the upper one) as (x, y, z, w) quaternions; ``reached``; ``pole_fallback``;
     ``reach_error`` = |end − target|."""
 
-    mid: np.ndarray
-    end: np.ndarray
-    upper_delta: np.ndarray
-    lower_delta: np.ndarray
+    mid: FloatArray
+    end: FloatArray
+    upper_delta: FloatArray
+    lower_delta: FloatArray
     reached: bool
     pole_fallback: bool
     reach_error: float
 
 
-def _plan(d: dict) -> TwistPlan:
+def _plan(d: Dict[str, Any]) -> TwistPlan:
     return TwistPlan(kind=d["kind"], twist=d["twist"], changing=list(d["changing"]),
                      smallest_change=float(d["smallest_change"]), changes=int(d["changes"]),
                      below_threshold=bool(d["below_threshold"]),
@@ -201,7 +206,7 @@ def _plan(d: dict) -> TwistPlan:
                      above_deviation_bound=bool(d["above_deviation_bound"]))
 
 
-def torso_twist(motion_or_positions, roles: Optional[_core.RoleMap] = None) -> np.ndarray:
+def torso_twist(motion_or_positions: Union[Motion, ArrayLike], roles: Optional[_core.RoleMap] = None) -> FloatArray:
     """Torso twist per frame in degrees, unwrapped along the frames, ``(F,)``.
 
     The heading about +Y of the horizontal normal of the shoulder and hip lines (see the
@@ -229,11 +234,13 @@ def plan_interval_twist(twist_deg: Sequence[float], threshold_deg: float = 15.0,
                                            float(max_deviation_deg)))
 
 
-def two_bone_ik(root, mid, end, target, pole) -> TwoBoneIkResult:
+def two_bone_ik(root: ArrayLike, mid: ArrayLike, end: ArrayLike, target: ArrayLike, pole: ArrayLike) -> TwoBoneIkResult:
     """Analytic two-bone IK on world positions (3-vectors): bone lengths kept exactly, the
     mid joint in the root–target–pole plane on the pole's side; an unreachable target
     straightens (or folds) the chain toward it with ``reached = False``."""
-    vec = lambda v: np.ascontiguousarray(v, dtype=np.float64).reshape(3)  # noqa: E731
+    def vec(v: ArrayLike) -> FloatArray:
+        return np.ascontiguousarray(v, dtype=np.float64).reshape(3)
+
     d = _core.two_bone_ik(vec(root), vec(mid), vec(end), vec(target), vec(pole))
     return TwoBoneIkResult(mid=d["mid"], end=d["end"], upper_delta=d["upper_delta"],
                            lower_delta=d["lower_delta"], reached=bool(d["reached"]),
@@ -241,7 +248,11 @@ def two_bone_ik(root, mid, end, target, pole) -> TwoBoneIkResult:
                            reach_error=float(d["reach_error"]))
 
 
-def _drawing_tuple(d) -> Tuple[int, int, bool]:
+#: A drawing to edit: a schedule Drawing, its dict, or (source_frame, interval, key).
+DrawingLike = Union[Drawing, Mapping[str, Any], Tuple[int, int, bool]]
+
+
+def _drawing_tuple(d: DrawingLike) -> Tuple[int, int, bool]:
     if isinstance(d, Drawing):
         return (int(d.source_frame), int(d.interval), bool(d.key))
     if isinstance(d, dict):
@@ -251,8 +262,9 @@ def _drawing_tuple(d) -> Tuple[int, int, bool]:
     return (int(source_frame), int(interval), bool(key))
 
 
-def _spans(foot, k: int) -> List[Tuple[int, int]]:
-    spans = getattr(foot, "spans", foot)  # monaca.analysis.FootContacts or a plain list
+def _spans(foot: Union[FootContacts, Sequence[Sequence[int]]], k: int) -> List[Tuple[int, int]]:
+    # monaca.analysis.FootContacts or a plain list
+    spans = cast("Sequence[Sequence[int]]", getattr(foot, "spans", foot))
     out = []
     for i, span in enumerate(spans):
         try:
@@ -266,14 +278,14 @@ def _spans(foot, k: int) -> List[Tuple[int, int]]:
 
 def edit_drawings(
     motion: _core.Motion,
-    drawings: Iterable,
+    drawings: Iterable[DrawingLike],
     *,
     roles: Optional[_core.RoleMap] = None,
-    foot_contacts: Optional[Sequence] = None,
+    foot_contacts: Optional[Sequence[Any]] = None,
     settings: Optional[PoseEditSettings] = None,
     per_interval: Iterable[PoseEditOverride] = (),
     fps: float = 1.0,
-    **overrides,
+    **overrides: Any,
 ) -> PoseEditResult:
     """Edits the drawings of a schedule (spec §3.6): minute torso twist omission per
     interval, then IK pinning of wrists and ankles.
@@ -333,8 +345,8 @@ _VIEWS = {"front": (0, 1), "side": (2, 1), "top": (0, 2)}
 
 
 def plot_before_after(
-    original,
-    edited,
+    original: ArrayLike,
+    edited: ArrayLike,
     parents: Sequence[int],
     path: Union[str, "os.PathLike[str]"],
     *,

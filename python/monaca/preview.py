@@ -29,12 +29,21 @@ import os
 import sys
 import time
 from dataclasses import dataclass, field
-from typing import Any, Dict, Iterable, Iterator, List, Optional, Sequence, Tuple, Union
+from typing import TYPE_CHECKING, Any, Dict, Iterable, Iterator, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
+from ._typing import FloatArray, IntArray
 from . import plots
 from .errors import SettingsError
+
+if TYPE_CHECKING:
+    from PIL import Image, ImageDraw, ImageFont
+    from tqdm import tqdm
+
+    from ._core import Motion, RoleMap
+    from .pipeline import ConversionResult, Settings
+    from .schedule import Cut
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -75,13 +84,13 @@ class Panel:
 
     label: str
     method: str
-    points: np.ndarray
-    floor_y: np.ndarray
-    scale: np.ndarray
+    points: FloatArray
+    floor_y: FloatArray
+    scale: FloatArray
     role: List[str]
-    drawing: np.ndarray
-    cut: np.ndarray
-    ghosts: Dict[int, np.ndarray] = field(default_factory=dict)
+    drawing: IntArray
+    cut: IntArray
+    ghosts: Dict[int, FloatArray] = field(default_factory=dict)
     num_drawings: int = 0
     num_cuts: int = 1
     stick: Optional[plots.StickFigure] = None
@@ -111,7 +120,7 @@ class PreviewInfo:
     panel_size: Tuple[int, int]
     labels: Tuple[str, ...]
     methods: Tuple[str, ...]
-    label_boxes: Tuple[Tuple[int, int, int, int], ...]
+    label_boxes: Tuple[Tuple[float, float, float, float], ...]
     drawings: Tuple[int, ...]
     seconds: float
 
@@ -172,7 +181,8 @@ def _format(path: PathLike) -> str:
 # --- panels -------------------------------------------------------------------------------
 
 
-def _to_pixels(p2: np.ndarray, cut_of: np.ndarray, cuts, height: float, size: Tuple[int, int]):
+def _to_pixels(p2: FloatArray, cut_of: IntArray, cuts: Sequence[Cut], height: float,
+               size: Tuple[int, int]) -> Tuple[FloatArray, FloatArray]:
     """Units of H on each cut camera's target plane -> pixels of a panel of ``size``."""
     w, h = size
     ext = np.array([plots.view_half_extent(c.camera, height) for c in cuts])
@@ -183,14 +193,16 @@ def _to_pixels(p2: np.ndarray, cut_of: np.ndarray, cuts, height: float, size: Tu
     return px, scale
 
 
-def _floor_pixels(cuts, cut_of, floor: float, height: float, size, scale) -> np.ndarray:
+def _floor_pixels(cuts: Sequence[Cut], cut_of: IntArray, floor: float, height: float, size: Tuple[int, int],
+                  scale: FloatArray) -> FloatArray:
     h = size[1]
     fy = np.array([plots.floor_point_2d(c.camera, floor, height)[1] for c in cuts])
-    return h / 2.0 - fy[cut_of] * scale
+    out: FloatArray = h / 2.0 - fy[cut_of] * scale
+    return out
 
 
-def build_panels(results: Sequence[Tuple[str, Any]], *, original: bool = False,
-                 panel_size: Tuple[int, int] = (480, 360), roles=None) -> List[Panel]:
+def build_panels(results: Sequence[Tuple[str, ConversionResult]], *, original: bool = False,
+                 panel_size: Tuple[int, int] = (480, 360), roles: Optional[RoleMap] = None) -> List[Panel]:
     """The panels for ``results`` (``(label, ConversionResult)`` pairs, the first one's
     cameras also show the capture when ``original``)."""
     if not results:
@@ -201,7 +213,7 @@ def build_panels(results: Sequence[Tuple[str, Any]], *, original: bool = False,
     n_out = max(r.schedule.num_out_frames for _, r in results)
     panels: List[Panel] = []
 
-    def frames_of(res) -> np.ndarray:
+    def frames_of(res: ConversionResult) -> IntArray:
         t = np.arange(n_out)
         return np.minimum(t, res.schedule.num_out_frames - 1)
 
@@ -232,7 +244,7 @@ def build_panels(results: Sequence[Tuple[str, Any]], *, original: bool = False,
         pos = res.motion.world_positions()[t]
         p2 = plots.project_by_cut(pos, cut_of, s.cuts, height)
         px, scale = _to_pixels(p2, cut_of, s.cuts, height, panel_size)
-        ghosts: Dict[int, np.ndarray] = {}
+        ghosts: Dict[int, FloatArray] = {}
         work = None
         for k in range(n_out):
             d = s.drawings[int(drawing[k])]
@@ -253,7 +265,7 @@ def build_panels(results: Sequence[Tuple[str, Any]], *, original: bool = False,
 # --- drawing ------------------------------------------------------------------------------
 
 
-def _font(size: int):
+def _font(size: int) -> Union[ImageFont.FreeTypeFont, ImageFont.ImageFont]:
     from PIL import ImageFont
 
     try:
@@ -277,8 +289,10 @@ class _Renderer:
         fs = max(10, int(round(self.ph / 24)))
         self.font = _font(fs)
         self.small = _font(max(9, int(round(fs * 0.8))))
-        self.label_boxes: List[Tuple[int, int, int, int]] = []
+        # Pillow types text boxes as float (its layout allows fractions); FreeType gives ints.
+        self.label_boxes: List[Tuple[float, float, float, float]] = []
         pad = max(4, fs // 3)
+        self._ascent_top: float
         _, self._ascent_top, _, bottom = self.font.getbbox("Ag|")
         text_h = bottom - self._ascent_top
         for i, p in enumerate(panels):
@@ -288,7 +302,8 @@ class _Renderer:
                                      pad + text_h + 2 * pad))
         self._pad = pad
 
-    def _figure(self, draw, pts: np.ndarray, scale: float, ox: float, colours, width_factor: float = 1.0,
+    def _figure(self, draw: ImageDraw.ImageDraw, pts: FloatArray, scale: float, ox: float,
+                colours: Sequence[Union[int, Tuple[int, ...]]], width_factor: float = 1.0,
                 background: Any = _BG) -> None:
         ss = _SS
         st = self.stick
@@ -308,7 +323,7 @@ class _Renderer:
         draw.ellipse([hc[0] - hr, hc[1] - hr, hc[0] + hr, hc[1] + hr], fill=background, outline=colours[0],
                      width=int(round(w)))
 
-    def frame(self, t: int):
+    def frame(self, t: int) -> Image.Image:
         from PIL import Image, ImageDraw
 
         ss = _SS
@@ -360,18 +375,18 @@ class _Renderer:
         return img
 
 
-def render_frame(panels: List[Panel], t: int, panel_size: Tuple[int, int] = (480, 360)):
+def render_frame(panels: List[Panel], t: int, panel_size: Tuple[int, int] = (480, 360)) -> Image.Image:
     """Output frame ``t`` of ``panels`` as a PIL RGB image (what the video shows, before
     encoding)."""
     return _Renderer(panels, panel_size).frame(int(t))
 
 
-def _gif_palette():
+def _gif_palette() -> Image.Image:
     """A fixed palette (white, greys, and white-to-colour ramps of every colour drawn), so
     frames quantize identically and a held drawing is stored once."""
     from PIL import Image
 
-    colours = [(255, 255, 255)]
+    colours: List[Tuple[int, ...]] = [(255, 255, 255)]
     for g in range(0, 256, 8):
         colours.append((g, g, g))
     bases = list(plots.SIDE_COLOURS) + [plots.GHOST_COLOUR, plots.KEY_COLOUR, _ROLE_COLOURS["inbetween"]]
@@ -392,7 +407,7 @@ def _gif_durations(n: int, fps: float) -> List[int]:
     return [int(v) * 10 for v in np.diff(cs)]
 
 
-def _progress(total: int, enabled: Optional[bool], desc: str):
+def _progress(total: int, enabled: Optional[bool], desc: str) -> tqdm[Any]:
     from tqdm import tqdm
 
     if enabled is None:
@@ -454,8 +469,9 @@ def write_video(panels: List[Panel], path: PathLike, *, panel_size: Tuple[int, i
         seconds=time.perf_counter() - start)
 
 
-def convert_methods(motion, methods: Sequence[str], settings=None, *, source_path: str = "",
-                    progress: Optional[bool] = False, **overrides) -> List[Tuple[str, Any]]:
+def convert_methods(motion: Motion, methods: Sequence[str], settings: Optional[Settings] = None, *,
+                    source_path: str = "", progress: Optional[bool] = False,
+                    **overrides: Any) -> List[Tuple[str, ConversionResult]]:
     """``(label, ConversionResult)`` for MoNACA followed by each of ``methods`` (the same
     settings, only ``method`` differs). ``progress``: a bar over the methods on stderr
     (None: when stderr is a terminal)."""
@@ -463,7 +479,7 @@ def convert_methods(motion, methods: Sequence[str], settings=None, *, source_pat
 
     s = (settings or monaca.Settings()).copy(**overrides)
     names = ["monaca", *[m for m in methods if m != "monaca"]]
-    out = []
+    out: List[Tuple[str, ConversionResult]] = []
     from tqdm import tqdm
 
     enabled = sys.stderr.isatty() if progress is None else bool(progress)
@@ -475,10 +491,10 @@ def convert_methods(motion, methods: Sequence[str], settings=None, *, source_pat
     return out
 
 
-def preview(motion, path: PathLike, *, compare: Union[None, str, Iterable[str]] = None, original: bool = False,
-            settings=None, panel_size: Union[str, Tuple[int, int]] = (480, 360), progress: Optional[bool] = None,
-            source_path: str = "", results: Optional[Sequence[Tuple[str, Any]]] = None,
-            **overrides) -> PreviewInfo:
+def preview(motion: Motion, path: PathLike, *, compare: Union[None, str, Iterable[str]] = None, original: bool = False,
+            settings: Optional[Settings] = None, panel_size: Union[str, Tuple[int, int]] = (480, 360), progress: Optional[bool] = None,
+            source_path: str = "", results: Optional[Sequence[Tuple[str, ConversionResult]]] = None,
+            **overrides: Any) -> PreviewInfo:
     """Converts ``motion`` and writes the stick-figure video ``path`` (``.mp4`` or ``.gif``).
 
     Args:

@@ -82,10 +82,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from typing import TYPE_CHECKING, Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from . import _core
+from ._typing import ArrayLike, BoolArray, FloatArray
 from .baselines import roberts_selection_error
 from .pipeline import interval_projection
 from .curves import dtw_distance
@@ -97,6 +99,10 @@ from .partition import (
     segment_distances,
     spacing_conditions,
 )
+
+if TYPE_CHECKING:
+    from .pipeline import ConversionResult
+    from .schedule import Schedule
 
 
 @dataclass(frozen=True)
@@ -172,7 +178,7 @@ def _local(frames: Sequence[int], first: int, last: int) -> List[int]:
     return sorted(s)
 
 
-def stepped_error(interval, frames: Sequence[int]) -> float:
+def stepped_error(interval: ArrayLike, frames: Sequence[int]) -> float:
     """RMS DTW (units of ``interval``'s) between an interval's ``(N + 1, J, 2)`` source
     trajectories and the sequence of its drawn poses ``interval[frames]`` (local frames, both
     keys included, increasing): ``DTW / sqrt((N + 1) J)``."""
@@ -181,7 +187,7 @@ def stepped_error(interval, frames: Sequence[int]) -> float:
     return dtw_distance(iv, iv[L]) / math.sqrt(iv.shape[0] * iv.shape[1])
 
 
-def rebuilt_error(interval, frames: Sequence[int], curve: str = "natural_cubic") -> float:
+def rebuilt_error(interval: ArrayLike, frames: Sequence[int], curve: str = "natural_cubic") -> float:
     """RMS DTW between the source trajectories and the ``curve`` through the drawn frames
     sampled at every frame (:func:`monaca.partition.rebuild_error`)."""
     iv = np.asarray(interval, dtype=np.float64)
@@ -197,8 +203,8 @@ def total_error(errors: Sequence[float], lengths: Sequence[int]) -> float:
     return float(math.sqrt(float((e * e * n).sum() / n.sum())))
 
 
-def interval_spacing(interval, frames: Sequence[int], fastest: int, curve: str = "natural_cubic",
-                     weights=None) -> Tuple[bool, bool]:
+def interval_spacing(interval: ArrayLike, frames: Sequence[int], fastest: int, curve: str = "natural_cubic",
+                     weights: Optional[ArrayLike] = None) -> Tuple[bool, bool]:
     """(C1, C2) of the D per segment of ``frames`` (local, keys included) with the fastest
     step ``fastest`` (k_h in [1, N]: the step k_h − 1 → k_h lies in the segment with
     ``L[s] < k_h <= L[s + 1]``)."""
@@ -214,7 +220,7 @@ def interval_spacing(interval, frames: Sequence[int], fastest: int, curve: str =
 JUMP_RATIO = 5.0
 
 
-def screen_jump(interval, frames: Sequence[int], joints: Sequence[int]) -> float:
+def screen_jump(interval: ArrayLike, frames: Sequence[int], joints: Sequence[int]) -> float:
     """The largest ratio of two consecutive screen displacements of the drawn ``frames``
     (local, keys included) of an ``(N + 1, J, 2)`` interval: each displacement is the mean
     distance the ``joints`` move from one drawing to the next. 1 for fewer than three
@@ -232,7 +238,7 @@ def screen_jump(interval, frames: Sequence[int], joints: Sequence[int]) -> float
     return float(worst)
 
 
-def fast_frames(speed, height: float, threshold: float, min_speed: float, first: int = 0) -> np.ndarray:
+def fast_frames(speed: ArrayLike, height: float, threshold: float, min_speed: float, first: int = 0) -> BoolArray:
     """Boolean per frame: ``speed >= threshold * peak`` and ``speed >= min_speed * height``,
     the peak taken over frames ``first..``; frames before ``first`` are never fast."""
     s = np.asarray(speed, dtype=np.float64)
@@ -254,7 +260,7 @@ def _rate(flags: Sequence[Optional[bool]]) -> float:
 # --- a whole schedule -------------------------------------------------------------------
 
 
-def quality(result, schedule=None, *, fast_threshold: Optional[float] = None,
+def quality(result: ConversionResult, schedule: Optional[Schedule] = None, *, fast_threshold: Optional[float] = None,
             fast_min_speed: Optional[float] = None,
             fast_intervals: Optional[Sequence[bool]] = None) -> Quality:
     """All measures of a conversion's schedule (or of another ``schedule`` of the same source,
@@ -301,7 +307,7 @@ def quality(result, schedule=None, *, fast_threshold: Optional[float] = None,
     jumps: List[Optional[float]] = []
     J = projected.shape[1]
     role_map = an.get("roles")
-    roles = role_map.as_dict() if hasattr(role_map, "as_dict") else dict(role_map or {})
+    roles = role_map.as_dict() if isinstance(role_map, _core.RoleMap) else dict(role_map or {})
     from .plots import MAIN_ROLES
 
     main = sorted({int(roles[r]) for r in MAIN_ROLES if r in roles}) or list(range(J))
@@ -336,14 +342,14 @@ def quality(result, schedule=None, *, fast_threshold: Optional[float] = None,
     n_draw = len(sch.drawings)
     in_fast = sum(1 for d in sch.drawings if 0 <= d.source_frame < len(fast) and fast[d.source_frame])
 
-    roles = [d.role for d in sch.drawings]
+    drawing_roles = [d.role for d in sch.drawings]
     both = [None if a is None else (a and b) for a, b in zip(c1s, c2s)]
     return Quality(
         method=str(sch.method),
         drawings=n_draw,
-        keys=roles.count("key"),
-        inbetweens=roles.count("inbetween"),
-        obake=roles.count("obake"),
+        keys=drawing_roles.count("key"),
+        inbetweens=drawing_roles.count("inbetween"),
+        obake=drawing_roles.count("obake"),
         dtw_step=total_error(step, lengths),
         dtw_curve=total_error(curve_err, lengths),
         dtw_step_per_interval=tuple(float(e) for e in step),

@@ -15,9 +15,12 @@ import copy
 import json
 import os
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Optional, Tuple
+from typing import TYPE_CHECKING, Any, Dict, List, Mapping, Optional, Tuple
 
 from . import _core
+
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
 
 
 @dataclass(frozen=True)
@@ -82,6 +85,11 @@ class Source:
     first_frame: int = 0
 
 
+def _cut_camera(d: Mapping[str, Any]) -> CutCamera:
+    camera: Dict[str, Any] = {k: (tuple(v) if isinstance(v, list) else v) for k, v in d.items()}
+    return CutCamera(**camera)
+
+
 @dataclass(frozen=True)
 class ScheduleDefect:
     """A capture defect the conversion found (spec §6 ``defects``): ``kind`` "spike",
@@ -137,7 +145,7 @@ class Schedule:
     def to_dict(self) -> Dict[str, Any]:
         # Field by field rather than dataclasses.asdict, whose recursive deep copy took 0.2 s
         # of the 0.33 s to write the 22,000 drawings of an hour's schedule.
-        def fields_of(obj) -> Dict[str, Any]:
+        def fields_of(obj: DataclassInstance) -> Dict[str, Any]:
             return {f: getattr(obj, f) for f in obj.__dataclass_fields__}
 
         intervals = []
@@ -173,7 +181,7 @@ class Schedule:
         # part (the settings dict) has changed since: an hour's schedule is 5 MB.
         cached = self.__dict__.get("_canonical")
         if cached is not None and cached[1] == self.settings:
-            return cached[0]
+            return str(cached[0])
         return _core.normalize_schedule(json.dumps(self.to_dict()), "<schedule>")
 
     @classmethod
@@ -203,7 +211,7 @@ class Schedule:
             drawings=tuple(Drawing(**dr) for dr in d["drawings"]),
             cuts=tuple(
                 Cut(c["out_start"], c["out_end"],
-                    CutCamera(**{k: (tuple(v) if isinstance(v, list) else v) for k, v in c["camera"].items()}))
+                    _cut_camera(c["camera"]))
                 for c in d["cuts"]
             ),
             settings=d.get("settings", {}),

@@ -65,10 +65,11 @@ from __future__ import annotations
 
 import math
 import os
-from typing import Dict, Sequence, Tuple, Union
+from typing import Any, Dict, Sequence, Tuple, Union
 
 import numpy as np
 
+from ._typing import FloatArray
 from ._core import Motion
 from .errors import SettingsError
 
@@ -134,7 +135,7 @@ _FOOT_X = 0.09         # |x| of the ankles in the stance
 # Scalar-last (x, y, z, w), vectorized over leading axes.
 
 
-def _qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def _qmul(a: FloatArray, b: FloatArray) -> FloatArray:
     x1, y1, z1, w1 = np.moveaxis(a, -1, 0)
     x2, y2, z2, w2 = np.moveaxis(b, -1, 0)
     return np.stack(
@@ -148,11 +149,12 @@ def _qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     )
 
 
-def _qconj(q: np.ndarray) -> np.ndarray:
-    return q * np.array([-1.0, -1.0, -1.0, 1.0])
+def _qconj(q: FloatArray) -> FloatArray:
+    out: FloatArray = q * np.array([-1.0, -1.0, -1.0, 1.0])
+    return out
 
 
-def _qaxis(axis: int, degrees: np.ndarray) -> np.ndarray:
+def _qaxis(axis: int, degrees: FloatArray) -> FloatArray:
     """Rotation by ``degrees`` about the X (0), Y (1) or Z (2) axis."""
     half = np.radians(np.asarray(degrees, dtype=float)) * 0.5
     q = np.zeros(half.shape + (4,))
@@ -161,12 +163,12 @@ def _qaxis(axis: int, degrees: np.ndarray) -> np.ndarray:
     return q
 
 
-def _qeuler(yaw, pitch, roll) -> np.ndarray:
+def _qeuler(yaw: FloatArray, pitch: FloatArray, roll: FloatArray) -> FloatArray:
     """R_y(yaw) · R_x(pitch) · R_z(roll), degrees (the ZXY order of the BVH channels)."""
     return _qmul(_qmul(_qaxis(1, yaw), _qaxis(0, pitch)), _qaxis(2, roll))
 
 
-def _qexp(rotvec: np.ndarray) -> np.ndarray:
+def _qexp(rotvec: FloatArray) -> FloatArray:
     """Quaternion of a rotation vector (radians)."""
     angle = np.linalg.norm(rotvec, axis=-1, keepdims=True)
     safe = np.where(angle > 1e-12, angle, 1.0)
@@ -174,15 +176,16 @@ def _qexp(rotvec: np.ndarray) -> np.ndarray:
     return np.concatenate((axis * np.sin(angle * 0.5), np.cos(angle * 0.5)), axis=-1)
 
 
-def _qrotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+def _qrotate(q: FloatArray, v: FloatArray) -> FloatArray:
     """Rotates vectors ``v`` (…, 3) by unit quaternions ``q`` (…, 4)."""
     u = q[..., :3]
     w = q[..., 3:4]
     t = 2.0 * np.cross(u, v)
-    return v + w * t + np.cross(u, t)
+    out: FloatArray = v + w * t + np.cross(u, t)
+    return out
 
 
-def _qfrom_matrix(m: np.ndarray) -> np.ndarray:
+def _qfrom_matrix(m: FloatArray) -> FloatArray:
     """Quaternions of rotation matrices (…, 3, 3) whose columns are the rotated axes."""
     m00, m11, m22 = m[..., 0, 0], m[..., 1, 1], m[..., 2, 2]
     trace = m00 + m11 + m22
@@ -201,10 +204,11 @@ def _qfrom_matrix(m: np.ndarray) -> np.ndarray:
     )  # (…, 4 candidates, 4): candidate k has component k = 1 + 2·(that diagonal combination)
     pick = np.argmax(np.stack((m00 - m11 - m22, m11 - m00 - m22, m22 - m00 - m11, trace), axis=-1), axis=-1)
     q = np.take_along_axis(cands, pick[..., None, None], axis=-2)[..., 0, :]
-    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+    out: FloatArray = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    return out
 
 
-def _frame(y_axis: np.ndarray, z_hint: np.ndarray) -> np.ndarray:
+def _frame(y_axis: FloatArray, z_hint: FloatArray) -> FloatArray:
     """World rotation whose local +Y is ``y_axis`` and whose local +Z is ``z_hint`` made
     orthogonal to it (Gram–Schmidt)."""
     y = y_axis / np.linalg.norm(y_axis, axis=-1, keepdims=True)
@@ -219,7 +223,7 @@ def _frame(y_axis: np.ndarray, z_hint: np.ndarray) -> np.ndarray:
 Key = Union[Tuple[float, float], Tuple[float, float, str]]
 
 
-def _track(t: np.ndarray, keys: Sequence[Key]) -> np.ndarray:
+def _track(t: FloatArray, keys: Sequence[Key]) -> FloatArray:
     """A C1 curve through ``keys`` [(time, value[, "c"])], cubic Hermite between them.
 
     A plain key is a pose-to-pose key: zero slope, the motion eases in and out of it (a
@@ -244,27 +248,34 @@ def _track(t: np.ndarray, keys: Sequence[Key]) -> np.ndarray:
     h = times[seg + 1] - times[seg]
     u = np.clip((t - times[seg]) / h, 0.0, 1.0)
     u2, u3 = u * u, u * u * u
-    return ((2 * u3 - 3 * u2 + 1) * vals[seg] + (u3 - 2 * u2 + u) * h * slopes[seg]
-            + (-2 * u3 + 3 * u2) * vals[seg + 1] + (u3 - u2) * h * slopes[seg + 1])
+    out: FloatArray = ((2 * u3 - 3 * u2 + 1) * vals[seg] + (u3 - 2 * u2 + u) * h * slopes[seg]
+                       + (-2 * u3 + 3 * u2) * vals[seg + 1] + (u3 - u2) * h * slopes[seg + 1])
+    return out
 
 
-def _smootherstep(u: np.ndarray) -> np.ndarray:
+def _smootherstep(u: FloatArray) -> FloatArray:
     u = np.clip(u, 0.0, 1.0)
-    return u * u * u * (u * (6 * u - 15) + 10)
+    # Two typed halves: numpy's stubs type the product of two untyped-dtype arrays as bool.
+    cube: FloatArray = u * u * u
+    quintic: FloatArray = u * (6 * u - 15) + 10
+    out: FloatArray = cube * quintic
+    return out
 
 
-def _window(t: np.ndarray, t0: float, t1: float) -> np.ndarray:
+def _window(t: FloatArray, t0: float, t1: float) -> FloatArray:
     """sin²(π·u) over [t0, t1], zero outside: a C1 bump of height 1."""
     u = np.clip((t - t0) / (t1 - t0), 0.0, 1.0)
-    return np.sin(np.pi * u) ** 2
+    out: FloatArray = np.sin(np.pi * u) ** 2
+    return out
 
 
-def _soft_relu(x: np.ndarray, eps: float) -> np.ndarray:
+def _soft_relu(x: FloatArray, eps: float) -> FloatArray:
     """max(x, 0) with the corner rounded over about ±eps (smooth, unlike np.maximum)."""
-    return 0.5 * (x + np.sqrt(x * x + eps * eps))
+    out: FloatArray = 0.5 * (x + np.sqrt(x * x + eps * eps))
+    return out
 
 
-def _gaussian(x: np.ndarray, sigma: float, radius: int = -1) -> np.ndarray:
+def _gaussian(x: FloatArray, sigma: float, radius: int = -1) -> FloatArray:
     """Zero-phase Gaussian low-pass along axis 0 (edges held), ``sigma`` in samples."""
     if sigma <= 0:
         return x.copy()
@@ -277,10 +288,11 @@ def _gaussian(x: np.ndarray, sigma: float, radius: int = -1) -> np.ndarray:
     return out.reshape(x.shape)
 
 
-def _running_min(x: np.ndarray, radius: int) -> np.ndarray:
+def _running_min(x: FloatArray, radius: int) -> FloatArray:
     pad = np.concatenate((np.full(radius, x[0]), x, np.full(radius, x[-1])))
     windows = np.lib.stride_tricks.sliding_window_view(pad, 2 * radius + 1)
-    return windows.min(axis=1)
+    out: FloatArray = windows.min(axis=1)
+    return out
 
 
 # ----------------------------------------------------------------------------- the script
@@ -302,9 +314,9 @@ _JUMP_FEET = 0.20       # ankle lift at the apex
 _JUMP_HOP = 0.20        # forward travel of the hop
 
 
-def _script(tb: np.ndarray) -> Dict[str, np.ndarray]:
+def _script(tb: FloatArray) -> Dict[str, FloatArray]:
     """Every scripted curve at base times ``tb`` (seconds of the 8 s timeline)."""
-    c: Dict[str, np.ndarray] = {}
+    c: Dict[str, FloatArray] = {}
 
     # --- feet ---------------------------------------------------------------------------
     hop = _JUMP_HOP * _smootherstep((tb - _JUMP_OFF) / (_JUMP_LAND - _JUMP_OFF))
@@ -398,7 +410,7 @@ def _script(tb: np.ndarray) -> Dict[str, np.ndarray]:
 # ----------------------------------------------------------------------------- generator
 
 
-def _two_bone_ik(hip: np.ndarray, target: np.ndarray, pole: np.ndarray):
+def _two_bone_ik(hip: FloatArray, target: FloatArray, pole: FloatArray) -> Tuple[FloatArray, FloatArray]:
     """World rotations of thigh and shin putting the ankle on ``target`` (clamped to reach),
     the knee bending toward ``pole``. Rest bones point along −Y with the knee's +Z forward."""
     d_vec = target - hip
@@ -461,13 +473,13 @@ def synthetic_clip(seconds: float = 8.0, fps: float = 120.0, seed: int = 0, *, n
     rng = np.random.default_rng(int(seed))
     sig = 0.08 * fps / scale  # slow drift, ~0.08 s of the base timeline
 
-    def drift(*shape: int) -> np.ndarray:
+    def drift(*shape: int) -> FloatArray:
         # White noise over a longer span, low-passed, cropped: no edge effects.
         r = int(math.ceil(3 * sig))
         x = _gaussian(rng.standard_normal((n + 2 * r,) + shape), sig)[r:r + n]
         return amount * x / max(float(x.std()), 1e-12)
 
-    def jitter(*shape: int) -> np.ndarray:
+    def jitter(*shape: int) -> FloatArray:
         return amount * rng.standard_normal((n,) + shape)
 
     J = len(JOINT_NAMES)
@@ -544,7 +556,7 @@ def synthetic_clip(seconds: float = 8.0, fps: float = 120.0, seed: int = 0, *, n
     )
 
 
-def write_synthetic_bvh(path: Union[str, "os.PathLike[str]"], **kwargs) -> Motion:
+def write_synthetic_bvh(path: Union[str, "os.PathLike[str]"], **kwargs: Any) -> Motion:
     """Writes :func:`synthetic_clip` (``**kwargs`` passed on) to ``path`` as BVH with
     :func:`monaca.write_bvh`, and returns the motion."""
     from . import write_bvh

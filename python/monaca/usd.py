@@ -38,12 +38,16 @@ from __future__ import annotations
 import os
 import secrets
 from pathlib import Path
-from typing import Any, List, Union
+from typing import TYPE_CHECKING, Any, List, Set, Tuple, Union
 
 import numpy as np
 
 from . import _core
+from ._typing import ArrayLike
 from .errors import InputError, MissingPackageError, MonacaIOError, SettingsError
+
+if TYPE_CHECKING:
+    from .pipeline import ConversionResult
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -55,7 +59,8 @@ EXTENSIONS = (".usda", ".usdc")
 _APERTURE = (36.0, 24.0)
 
 
-def _pxr():
+def _pxr() -> Tuple[Any, Any, Any, Any, Any, Any, Any]:
+    # pxr has no type information (pyproject.toml: ignore_missing_imports): its modules are Any.
     try:
         from pxr import Gf, Sdf, Tf, Usd, UsdGeom, UsdSkel, Vt  # noqa: PLC0415
     except ImportError as exc:
@@ -70,7 +75,7 @@ def joint_paths(names: List[str], parents: List[int]) -> List[str]:
     identifier (``mixamorig:Hips`` -> ``mixamorig_Hips``) and unique; the original names
     are kept in the Skeleton's ``monaca:jointNames``."""
     _, _, Tf, _, _, _, _ = _pxr()
-    used: set = set()
+    used: Set[str] = set()
     elements: List[str] = []
     for name in names:
         base = Tf.MakeValidIdentifier(name) or "joint"
@@ -85,7 +90,7 @@ def joint_paths(names: List[str], parents: List[int]) -> List[str]:
     return paths
 
 
-def _look_at(Gf, position, target, up):
+def _look_at(Gf: Any, position: ArrayLike, target: ArrayLike, up: ArrayLike) -> Any:
     """The camera's local-to-parent matrix: USD cameras look down −Z with +Y up, and Gf
     matrices take row vectors (rows: right, up, back, position)."""
     p, t, u = (np.asarray(v, dtype=float) for v in (position, target, up))
@@ -98,7 +103,7 @@ def _look_at(Gf, position, target, up):
     return Gf.Matrix4d(*[c for row in rows for c in row])
 
 
-def build_stage(result: Any, *, scale: float = 1.0):
+def build_stage(result: ConversionResult, *, scale: float = 1.0) -> Any:
     """The in-memory ``Usd.Stage`` of a conversion (see the module docstring); the stage's
     interpolation is held."""
     Gf, Sdf, Tf, Usd, UsdGeom, UsdSkel, Vt = _pxr()
@@ -215,7 +220,7 @@ def build_stage(result: Any, *, scale: float = 1.0):
     return stage
 
 
-def write_usd(result: Any, path: PathLike, *, scale: float = 1.0) -> None:
+def write_usd(result: ConversionResult, path: PathLike, *, scale: float = 1.0) -> None:
     """Writes the OpenUSD stage of a conversion (see the module docstring) atomically: the
     layer is exported to a temporary file beside ``path`` (same extension, so USD picks the
     same format) and renamed over it. The extension chooses the format: ``.usda`` text,

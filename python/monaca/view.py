@@ -36,11 +36,13 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
-from typing import Iterable, List, Mapping, Optional, Tuple, Union
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Tuple, Type, Union
 
 import numpy as np
 
+from ._typing import ArrayLike, FloatArray, SettingsT
 from . import _core
+from ._core import Motion, RoleMap
 from .errors import SettingsError
 
 _VIEW_DEFAULTS = _core.view_settings_defaults()
@@ -96,7 +98,7 @@ class CutSettings:
         _core.validate_cut_settings(dataclasses.asdict(self))
 
 
-def _vec3(v) -> np.ndarray:
+def _vec3(v: ArrayLike) -> FloatArray:
     a = np.asarray(v, dtype=np.float64).reshape(-1)
     if a.size != 3:
         raise SettingsError(f"expected 3 numbers (x, y, z), got {a.size}", "camera")
@@ -115,9 +117,9 @@ class Camera:
         ortho_scale: orthographic only: world extent across the frame's shorter side.
     """
 
-    position: np.ndarray = field(default_factory=lambda: _vec3(_CAMERA_DEFAULTS["position"]))
-    target: np.ndarray = field(default_factory=lambda: _vec3(_CAMERA_DEFAULTS["target"]))
-    up: np.ndarray = field(default_factory=lambda: _vec3(_CAMERA_DEFAULTS["up"]))
+    position: FloatArray = field(default_factory=lambda: _vec3(_CAMERA_DEFAULTS["position"]))
+    target: FloatArray = field(default_factory=lambda: _vec3(_CAMERA_DEFAULTS["target"]))
+    up: FloatArray = field(default_factory=lambda: _vec3(_CAMERA_DEFAULTS["up"]))
     fov_deg: float = _CAMERA_DEFAULTS["fov_deg"]
     orthographic: bool = _CAMERA_DEFAULTS["orthographic"]
     ortho_scale: float = _CAMERA_DEFAULTS["ortho_scale"]
@@ -127,7 +129,7 @@ class Camera:
         self.target = _vec3(self.target)
         self.up = _vec3(self.up)
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> Dict[str, Any]:
         """Plain JSON-ready values (lists of floats), as in the schedule file's ``camera``."""
         return {
             "position": [float(x) for x in self.position],
@@ -139,7 +141,7 @@ class Camera:
         }
 
     @classmethod
-    def from_dict(cls, d: Mapping) -> "Camera":
+    def from_dict(cls, d: Mapping[str, Any]) -> "Camera":
         """The inverse of :meth:`to_dict`; missing optional keys take the defaults.
 
         Raises:
@@ -157,7 +159,7 @@ class Camera:
         non-positive ortho_scale, a non-finite value."""
         _core.validate_camera(self.to_dict())
 
-    def forward(self) -> np.ndarray:
+    def forward(self) -> FloatArray:
         """Unit viewing axis ``target - position``."""
         d = self.target - self.position
         return d / np.linalg.norm(d)
@@ -169,8 +171,8 @@ class ImaginaryLine:
     root along ``direction`` (the normalized mean face direction). Cameras stay on the
     ``camera_side`` (a unit horizontal normal of the plane)."""
 
-    direction: np.ndarray
-    camera_side: np.ndarray
+    direction: FloatArray
+    camera_side: FloatArray
 
 
 @dataclass(frozen=True)
@@ -188,7 +190,7 @@ class PlannedCut:
 
     frames: Tuple[int, int]
     intervals: Tuple[int, int]
-    view: np.ndarray
+    view: FloatArray
     camera: Camera
     duration: float
 
@@ -214,28 +216,29 @@ class CutPlan:
 # --- helpers ----------------------------------------------------------------------------
 
 
-def _positions(motion_or_positions) -> np.ndarray:
+def _positions(motion_or_positions: Union[Motion, ArrayLike]) -> FloatArray:
     """World positions ``(F, J, 3)`` of a Motion, or the given array as float64."""
     if isinstance(motion_or_positions, _core.Motion):
         return motion_or_positions.world_positions()
     return np.ascontiguousarray(motion_or_positions, dtype=np.float64)
 
 
-def _speed(speed) -> np.ndarray:
+def _speed(speed: ArrayLike) -> FloatArray:
     return np.ascontiguousarray(speed, dtype=np.float64).reshape(-1)
 
 
-def _camera_dict(camera: Union[Camera, Mapping]) -> dict:
+def _camera_dict(camera: Union[Camera, Mapping[str, Any]]) -> Dict[str, Any]:
     if isinstance(camera, Camera):
         return camera.to_dict()
     return Camera.from_dict(camera).to_dict()
 
 
-def _camera(d: Mapping) -> Camera:
+def _camera(d: Mapping[str, Any]) -> Camera:
     return Camera(**dict(d))
 
 
-def _with_overrides(settings, cls, overrides: dict, prefix: str):
+def _with_overrides(settings: Optional[SettingsT], cls: Type[SettingsT], overrides: Mapping[str, Any],
+                    prefix: str) -> SettingsT:
     names = {f.name for f in dataclasses.fields(cls)}
     for key in overrides:
         if key not in names:
@@ -249,7 +252,7 @@ def _with_overrides(settings, cls, overrides: dict, prefix: str):
     return dataclasses.replace(settings, **overrides) if overrides else settings
 
 
-def _face(face_directions) -> Optional[np.ndarray]:
+def _face(face_directions: Optional[ArrayLike]) -> Optional[FloatArray]:
     if face_directions is None:
         return None
     return np.ascontiguousarray(face_directions, dtype=np.float64)
@@ -258,7 +261,7 @@ def _face(face_directions) -> Optional[np.ndarray]:
 # --- API --------------------------------------------------------------------------------
 
 
-def face_directions(motion_or_positions, roles) -> np.ndarray:
+def face_directions(motion_or_positions: Union[Motion, ArrayLike], roles: RoleMap) -> FloatArray:
     """The default face direction per frame, ``(F, 3)`` unit horizontal vectors:
     ``normalize(horizontal((L - R) x Y))`` of the shoulders, the thighs when the shoulders
     are stacked vertically, the nearest frame's when both are.
@@ -270,7 +273,7 @@ def face_directions(motion_or_positions, roles) -> np.ndarray:
     return _core.face_directions(_positions(motion_or_positions), roles)
 
 
-def face_directions_from_bone(world_rotations, joint: int, axis=(0.0, 0.0, 1.0)) -> np.ndarray:
+def face_directions_from_bone(world_rotations: ArrayLike, joint: int, axis: ArrayLike = (0.0, 0.0, 1.0)) -> FloatArray:
     """Face direction from a host face bone (paper §6 (D)): ``world_rotations[f, joint]``
     applied to the bone's local ``axis``, projected to the horizontal plane, ``(F, 3)``.
     ``world_rotations`` is ``(F, J, 4)`` scalar-last quaternions ``(x, y, z, w)``. Frames
@@ -285,7 +288,7 @@ def face_directions_from_bone(world_rotations, joint: int, axis=(0.0, 0.0, 1.0))
         np.asarray(axis, dtype=np.float64))
 
 
-def analyse_views(motion_or_positions, roles, face_directions=None) -> ViewAnalysis:
+def analyse_views(motion_or_positions: Union[Motion, ArrayLike], roles: RoleMap, face_directions: Optional[ArrayLike] = None) -> ViewAnalysis:
     """Pose triangles, face directions and candidate views of every frame (linear in
     frames). ``face_directions``: ``(F, 3)`` per-frame directions given by the caller (used
     as is to orient the triangles), or None for :func:`face_directions`.
@@ -297,8 +300,8 @@ def analyse_views(motion_or_positions, roles, face_directions=None) -> ViewAnaly
     return _core.analyse_views(_positions(motion_or_positions), roles, _face(face_directions))
 
 
-def optimal_view(analysis: ViewAnalysis, speed, first: int = 0,
-                 last: Optional[int] = None) -> np.ndarray:
+def optimal_view(analysis: ViewAnalysis, speed: ArrayLike, first: int = 0,
+                 last: Optional[int] = None) -> FloatArray:
     """Eq. (1) over source frames ``first..last`` (inclusive; default the whole clip): the
     candidate view maximizing ``sum_k a_k |n_k . v| S_3D(k)``, a unit horizontal ``(3,)``.
     ``speed`` is S_3D per frame, ``(F,)``.
@@ -311,7 +314,7 @@ def optimal_view(analysis: ViewAnalysis, speed, first: int = 0,
                               None if last is None else int(last))
 
 
-def view_score(analysis: ViewAnalysis, speed, view, first: int = 0,
+def view_score(analysis: ViewAnalysis, speed: ArrayLike, view: ArrayLike, first: int = 0,
                last: Optional[int] = None) -> float:
     """The sum of Eq. (1) for one direction ``view`` over ``first..last``: the speed-weighted
     projected area of the pose triangles seen along ``view``."""
@@ -319,9 +322,9 @@ def view_score(analysis: ViewAnalysis, speed, view, first: int = 0,
                                   int(first), None if last is None else int(last)))
 
 
-def fit_camera(motion_or_positions, roles, view, height: float, *, first: int = 0,
+def fit_camera(motion_or_positions: Union[Motion, ArrayLike], roles: RoleMap, view: ArrayLike, height: float, *, first: int = 0,
                last: Optional[int] = None, settings: Optional[ViewSettings] = None,
-               **overrides) -> Camera:
+               **overrides: Any) -> Camera:
     """A camera looking from horizontal direction ``view`` at the character over frames
     ``first..last``: at the mean hips height, aimed at the bounding box's centre, at the
     smallest radius whose field of view holds the box padded by ``margin * height``.
@@ -338,7 +341,7 @@ def fit_camera(motion_or_positions, roles, view, height: float, *, first: int = 
     return _camera(d)
 
 
-def project(motion_or_positions, camera: Union[Camera, Mapping], height: float) -> np.ndarray:
+def project(motion_or_positions: Union[Motion, ArrayLike], camera: Union[Camera, Mapping[str, Any]], height: float) -> FloatArray:
     """Projects world positions ``(F, J, 3)`` through ``camera`` (used as is) to
     ``(F, J, 2)`` in units of ``height`` (H): x to the camera's right, y up the image.
 
@@ -349,14 +352,14 @@ def project(motion_or_positions, camera: Union[Camera, Mapping], height: float) 
     return _core.project(_positions(motion_or_positions), _camera_dict(camera), float(height))
 
 
-def imaginary_line(analysis: ViewAnalysis, speed) -> ImaginaryLine:
+def imaginary_line(analysis: ViewAnalysis, speed: ArrayLike) -> ImaginaryLine:
     """The imaginary line of a clip and the side its cameras stay on (voted by the
     per-frame optimal views, weighted as in Eq. (1))."""
     d = _core.imaginary_line(analysis, _speed(speed))
     return ImaginaryLine(direction=d["direction"], camera_side=d["camera_side"])
 
 
-def _plan(d: dict, cuts: CutSettings, view: ViewSettings) -> CutPlan:
+def _plan(d: Dict[str, Any], cuts: CutSettings, view: ViewSettings) -> CutPlan:
     return CutPlan(
         cuts=[PlannedCut(frames=tuple(c["frames"]), intervals=tuple(c["intervals"]),
                          view=c["view"], camera=_camera(c["camera"]),
@@ -370,17 +373,17 @@ def _plan(d: dict, cuts: CutSettings, view: ViewSettings) -> CutPlan:
 
 
 def plan_cuts(
-    motion_or_positions,
-    roles,
-    speed,
+    motion_or_positions: Union[Motion, ArrayLike],
+    roles: RoleMap,
+    speed: ArrayLike,
     keyposes: Iterable[int],
     fps: Optional[float] = None,
     height: Optional[float] = None,
     *,
     cuts: Optional[CutSettings] = None,
     view: Optional[ViewSettings] = None,
-    face_directions=None,
-    camera: Union[Camera, Mapping, None] = None,
+    face_directions: Optional[ArrayLike] = None,
+    camera: Union[Camera, Mapping[str, Any], None] = None,
 ) -> CutPlan:
     """Cuts and cameras for a clip (Algorithm 3, paper §5.5).
 

@@ -10,9 +10,12 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Any, Dict, Union
+from typing import TYPE_CHECKING, Dict, Union
 
 from .errors import SettingsError
+
+if TYPE_CHECKING:
+    from .pipeline import ConversionResult
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -56,7 +59,7 @@ def require(fmt: str) -> None:
         _pxr()
 
 
-def write_result(result: Any, path: PathLike) -> str:
+def write_result(result: ConversionResult, path: PathLike) -> str:
     """Writes a conversion's result in the format of ``path``'s extension, atomically.
     Returns the format written.
 
