@@ -83,6 +83,13 @@ using ValuesArg = ArrayLike<ShapeN>;
 using SequenceArg = ArrayLike<ShapeND>;
 using Vec3Arg = ArrayLike<ShapeVec3>;
 
+/// An int argument that may be None (e.g. `last`: None for the clip's last frame). Written
+/// here rather than as py::typing::Optional, which pybind11 2.12 (the floor) lacks.
+class OptionalInt : public py::object {
+public:
+    PYBIND11_OBJECT_DEFAULT(OptionalInt, py::object, stub_detail::any_object)
+};
+
 /// Settings and results that cross as dicts: dict[str, Any] in the stubs.
 using AnyDict = py::typing::Dict<py::str, py::object>;
 using DictList = py::typing::List<AnyDict>;
@@ -99,6 +106,11 @@ struct handle_type_name<monaca_py::Array<T, D...>> {
     static constexpr auto name = const_name("numpy.ndarray[tuple[") +
                                  concat(monaca_py::stub_detail::dim_name<D>()...) + const_name("], numpy.dtype[") +
                                  npy_format_descriptor<T>::name + const_name("]]");
+};
+
+template <>
+struct handle_type_name<monaca_py::OptionalInt> {
+    static constexpr auto name = const_name("int | None");
 };
 
 template <class Shape, bool optional>

@@ -264,7 +264,7 @@ void bind_view(py::module_& m) {
     m.def(
         "optimal_view",
         [](const ViewAnalysis& a, const monaca_py::FramesArg& speed, int first,
-           const py::typing::Optional<py::int_>& last) {
+           const monaca_py::OptionalInt& last) {
             const std::vector<double> s = doubles_1d(speed, "speed");
             const FrameRange r = range_of(a, first, last);
             Vec3 v;
@@ -279,7 +279,7 @@ void bind_view(py::module_& m) {
     m.def(
         "view_score",
         [](const ViewAnalysis& a, const monaca_py::FramesArg& speed, const monaca_py::Vec3Arg& view, int first,
-           const py::typing::Optional<py::int_>& last) {
+           const monaca_py::OptionalInt& last) {
             return view_score(a, doubles_1d(speed, "speed"), range_of(a, first, last),
                               vec3_from(view, "view"));
         },
@@ -289,7 +289,7 @@ void bind_view(py::module_& m) {
     m.def(
         "fit_camera",
         [](const monaca_py::PositionsArg& positions, const RoleMap& roles, const monaca_py::Vec3Arg& view,
-           double height, int first, const py::typing::Optional<py::int_>& last, const monaca_py::AnyDict& settings) {
+           double height, int first, const monaca_py::OptionalInt& last, const monaca_py::AnyDict& settings) {
             const auto arg = positions_from(positions);
             const Positions& p = arg.get();
             const ViewSettings s = view_settings(settings);

@@ -87,7 +87,7 @@ from typing import TYPE_CHECKING, Any, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from . import _core
-from ._typing import ArrayLike, BoolArray, FloatArray
+from ._typing import ArrayLike, BoolArray
 from .baselines import roberts_selection_error
 from .pipeline import interval_projection
 from .curves import dtw_distance

@@ -441,7 +441,8 @@ TEST_CASE("Eq. (1): the views are the same with either 128-bit integer") {
     // ties), recorded from the build with the compiler's __int128. scripts/sanitize.sh builds
     // with the portable one (MONACA_SCALAR), so CI checks that both give these same views;
     // test_int128.cpp checks the arithmetic itself. A change to view.cpp that moves a winner
-    // on purpose updates the list from the default build.
+    // on purpose updates the list from the default build. (The candidates' angles come from
+    // the C library's atan2, glibc's here; another libm may break a near-tie differently.)
     const RoleMap roles = one_joint_per_role();
     std::vector<int> winners;
     for (const double scale : {1e-4, 1.0, 3e5}) {
