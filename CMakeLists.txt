@@ -19,7 +19,7 @@ endif()
 
 find_package(glm CONFIG REQUIRED)
 find_package(Threads REQUIRED)  # convert() chooses in-betweens of key intervals in parallel
-# The glTF writer's JSON (cpp/src/gltf.cpp only; no public header names it).
+# JSON of the schedule and settings files and of glTF (cpp/src only: no public header names it).
 find_package(nlohmann_json 3 REQUIRED)
 
 if(MONACA_SANITIZE)

@@ -1,5 +1,5 @@
 // The whole conversion and the settings table. Settings cross as JSON text (one parser,
-// one validator: settings_from_json); results come back as the schedule's JSON text, the
+// one validator: parse_settings); results come back as the schedule's JSON text, the
 // two motions, and the intermediate analysis as plain Python values and arrays.
 #include "bindings.hpp"
 
@@ -14,7 +14,7 @@ py::dict info_dict(const SettingInfo& i) {
     py::dict d;
     d["name"] = i.name;
     d["type"] = i.type;
-    d["default"] = py::module_::import("json").attr("loads")(i.default_value.dump(0));
+    d["default"] = std::visit([](const auto& v) { return py::cast(v); }, i.default_value);
     d["min"] = i.min;
     d["max"] = i.max;
     d["choices"] = i.choices;
@@ -129,7 +129,7 @@ void bind_pipeline(py::module_& m) {
         return out;
     });
     m.def("normalize_settings", [](const std::string& text) {
-        return settings_to_json(settings_from_json(Json::parse(text, "settings"))).dump(2);
+        return format_settings(parse_settings(text, "settings"));
     }, py::arg("settings_json"), "Validates settings JSON; returns every setting with its value.");
     m.def("convert", [](const py::object& motion_obj, const std::string& settings_json, const std::string& source_path,
                         int threads) {
@@ -140,7 +140,7 @@ void bind_pipeline(py::module_& m) {
         ConversionResult r;
         {
             py::gil_scoped_release release;
-            const Settings s = settings_from_json(Json::parse(settings_json, "settings"));
+            const Settings s = parse_settings(settings_json, "settings");
             r = convert(motion, s, source_path, threads);
         }
         py::dict out;

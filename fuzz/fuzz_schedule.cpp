@@ -1,9 +1,8 @@
-// libFuzzer target for the schedule file reader (JSON parser + schedule_from_json + the
+// libFuzzer target for the schedule file reader (the JSON layer, the field reader and the
 // invariant check, issue 10). Any input must give a Schedule or a monaca::Error; anything
 // else is a bug. An accepted schedule is written back and must read again to the same text,
 // and its per-output-frame tables (what hosts key) must be computable.
 #include "monaca/error.hpp"
-#include "monaca/json.hpp"
 #include "monaca/schedule.hpp"
 
 #include <cstdint>
@@ -24,24 +23,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     using namespace monaca;
     const std::string text(reinterpret_cast<const char*>(data), size);
 
-    // The JSON layer alone: whatever parses dumps and parses again to the same text.
-    Json json;
-    try {
-        json = Json::parse(text, "fuzz.json");
-    } catch (const Error&) {
-        return 0;
-    }
-    const std::string dumped = json.dump(2);
-    try {
-        if (Json::parse(dumped, "<dump>").dump(2) != dumped) broken("Json dump/parse is not stable");
-        (void)json.dump(0);
-    } catch (const Error& e) {
-        broken(std::string("Json::dump wrote text that Json::parse rejects: ") + e.what());
-    }
-
     Schedule s;
     try {
-        s = schedule_from_json(json, "fuzz.json");
+        s = parse_schedule(text, "fuzz.json");
     } catch (const Error&) {
         return 0;
     }

@@ -611,7 +611,7 @@ ConversionResult convert(const Motion& input, const Settings& settings, const st
     sch.takes = takes;
     if (first > 0) sch.defects.push_back({to_string(DefectKind::Tpose), FrameRange{0, first - 1}, to_string(DefectAction::Excluded)});
     for (const Defect& d : an.defects.defects) sch.defects.push_back({to_string(d.kind), d.frames, to_string(d.action)});
-    sch.settings = settings_to_json(settings);
+    sch.settings_json = format_settings(settings);
     sch.validate();
 
     lap("koma timing");

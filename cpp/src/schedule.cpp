@@ -2,6 +2,7 @@
 
 #include "monaca/bvh.hpp"
 #include "monaca/error.hpp"
+#include "json_text.hpp"
 #include "sha256.hpp"
 
 #include <algorithm>
@@ -130,166 +131,141 @@ void Schedule::validate() const {
 
 namespace {
 
-Json vec3(const Vec3& v) { return Json(Json::Array{Json(v.x), Json(v.y), Json(v.z)}); }
+using detail::Json;
+
+Json frame_range(const FrameRange& r) { return Json::array({r.first, r.last}); }
+Json vec3(const Vec3& v) { return Json::array({v.x, v.y, v.z}); }
 
 Json camera_json(const Camera& c) {
-    Json j = Json::object();
-    j.set("position", vec3(c.position));
-    j.set("target", vec3(c.target));
-    j.set("up", vec3(c.up));
-    j.set("fov_deg", c.fov_deg);
-    j.set("orthographic", c.orthographic);
-    j.set("ortho_scale", c.ortho_scale);
-    return j;
+    return Json{{"position", vec3(c.position)}, {"target", vec3(c.target)}, {"up", vec3(c.up)},
+                {"fov_deg", c.fov_deg},        {"orthographic", c.orthographic}, {"ortho_scale", c.ortho_scale}};
 }
+
+bool whole(const Json& v) {
+    if (!v.is_number()) return false;
+    const double x = v.get<double>();
+    return x == std::floor(x) && std::abs(x) <= 2e9;
+}
+
+std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+std::string item(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
 // Field access that names the file, the line and the field in every error.
 struct Reader {
     const std::string& file;
+    const std::string& text;
 
-    [[noreturn]] void fail(const Json& at, const std::string& field, const std::string& what) const {
-        throw ParseError(file, at.line(), "field '" + field + "': " + what);
+    [[noreturn]] void fail(const std::string& field, const std::string& what) const {
+        throw ParseError(file, detail::json_line(text, field), "field '" + field + "': " + what);
     }
     const Json& member(const Json& obj, const std::string& key, const std::string& path) const {
-        if (!obj.is_object()) fail(obj, path, "expected an object");
-        const Json* v = obj.find(key);
-        if (!v) fail(obj, path + "." + key, "missing");
-        return *v;
+        if (!obj.is_object()) fail(path.empty() ? "(top)" : path, "expected an object");
+        const auto it = obj.find(key);
+        if (it == obj.end()) fail(join(path, key), "missing");
+        return *it;
     }
     double number(const Json& obj, const std::string& key, const std::string& path) const {
         const Json& v = member(obj, key, path);
-        if (!v.is_number()) fail(v, path + "." + key, "expected a number");
-        return v.as_number();
+        if (!v.is_number()) fail(join(path, key), "expected a number");
+        return v.get<double>();
     }
     int integer(const Json& obj, const std::string& key, const std::string& path) const {
         const Json& v = member(obj, key, path);
-        if (!v.is_number() || v.as_number() != std::floor(v.as_number()) || std::abs(v.as_number()) > 2e9)
-            fail(v, path + "." + key, "expected a whole number");
-        return static_cast<int>(v.as_number());
+        if (!whole(v)) fail(join(path, key), "expected a whole number");
+        return static_cast<int>(v.get<double>());
     }
     std::string string(const Json& obj, const std::string& key, const std::string& path) const {
         const Json& v = member(obj, key, path);
-        if (!v.is_string()) fail(v, path + "." + key, "expected a string");
-        return v.as_string();
+        if (!v.is_string()) fail(join(path, key), "expected a string");
+        return v.get<std::string>();
     }
     bool boolean(const Json& obj, const std::string& key, const std::string& path) const {
         const Json& v = member(obj, key, path);
-        if (!v.is_bool()) fail(v, path + "." + key, "expected true or false");
-        return v.as_bool();
+        if (!v.is_boolean()) fail(join(path, key), "expected true or false");
+        return v.get<bool>();
     }
-    const Json::Array& array(const Json& obj, const std::string& key, const std::string& path) const {
+    const Json& array(const Json& obj, const std::string& key, const std::string& path) const {
         const Json& v = member(obj, key, path);
-        if (!v.is_array()) fail(v, path + "." + key, "expected an array");
-        return v.as_array();
+        if (!v.is_array()) fail(join(path, key), "expected an array");
+        return v;
     }
     std::vector<int> ints(const Json& obj, const std::string& key, const std::string& path) const {
         std::vector<int> out;
-        for (const Json& v : array(obj, key, path)) {
-            if (!v.is_number() || v.as_number() != std::floor(v.as_number()) || std::abs(v.as_number()) > 2e9)
-                fail(v, path + "." + key, "expected whole numbers");
-            out.push_back(static_cast<int>(v.as_number()));
+        const Json& a = array(obj, key, path);
+        for (std::size_t i = 0; i < a.size(); ++i) {
+            if (!whole(a[i])) fail(item(join(path, key), i), "expected whole numbers");
+            out.push_back(static_cast<int>(a[i].get<double>()));
         }
         return out;
     }
     Vec3 vec(const Json& obj, const std::string& key, const std::string& path) const {
-        const Json::Array& a = array(obj, key, path);
-        if (a.size() != 3) fail(member(obj, key, path), path + "." + key, "expected 3 numbers");
+        const Json& a = array(obj, key, path);
+        if (a.size() != 3) fail(join(path, key), "expected 3 numbers");
         Vec3 v;
-        for (int i = 0; i < 3; ++i) {
-            if (!a[static_cast<std::size_t>(i)].is_number()) fail(a[static_cast<std::size_t>(i)], path + "." + key, "expected 3 numbers");
-            v[i] = a[static_cast<std::size_t>(i)].as_number();
+        for (std::size_t i = 0; i < 3; ++i) {
+            if (!a[i].is_number()) fail(item(join(path, key), i), "expected 3 numbers");
+            v[static_cast<int>(i)] = a[i].get<double>();
         }
         return v;
     }
 };
 
-}  // namespace
-
-Json schedule_to_json(const Schedule& s) {
+Json schedule_json(const Schedule& s) {
     Json j = Json::object();
-    j.set("format", "monaca.schedule");
-    j.set("version", 1);
-    Json src = Json::object();
-    src.set("path", s.source.path);
-    src.set("fps", s.source.fps);
-    src.set("num_frames", s.source.num_frames);
-    src.set("height", s.source.height);
-    src.set("file_fps", s.source.file_fps);
-    src.set("file_frames", s.source.file_frames);
-    src.set("first_frame", s.source.first_frame);
-    j.set("source", src);
-    j.set("fps_out", s.fps_out);
-    j.set("method", s.method);
-    j.set("keyposes", Json::array_of(s.keyposes));
-    {
-        Json kinds = Json::array();
-        for (const std::string& k : s.keyposes_kind) kinds.push_back(Json(k));
-        j.set("keyposes_kind", kinds);
-        Json takes = Json::array();
-        for (const FrameRange& t : s.takes) takes.push_back(Json(Json::Array{Json(t.first), Json(t.last)}));
-        j.set("takes", takes);
-        Json defects = Json::array();
-        for (const ScheduleDefect& d : s.defects) {
-            Json o = Json::object();
-            o.set("kind", d.kind);
-            o.set("frames", Json(Json::Array{Json(d.frames.first), Json(d.frames.last)}));
-            o.set("action", d.action);
-            defects.push_back(o);
-        }
-        j.set("defects", defects);
-    }
+    j["format"] = "monaca.schedule";
+    j["version"] = 1;
+    j["source"] = Json{{"path", s.source.path},         {"fps", s.source.fps},
+                       {"num_frames", s.source.num_frames}, {"height", s.source.height},
+                       {"file_fps", s.source.file_fps}, {"file_frames", s.source.file_frames},
+                       {"first_frame", s.source.first_frame}};
+    j["fps_out"] = s.fps_out;
+    j["method"] = s.method;
+    j["keyposes"] = s.keyposes;
+    j["keyposes_kind"] = s.keyposes_kind;
+    Json takes = Json::array();
+    for (const FrameRange& t : s.takes) takes.push_back(frame_range(t));
+    j["takes"] = std::move(takes);
+    Json defects = Json::array();
+    for (const ScheduleDefect& d : s.defects)
+        defects.push_back(Json{{"kind", d.kind}, {"frames", frame_range(d.frames)}, {"action", d.action}});
+    j["defects"] = std::move(defects);
     Json ivs = Json::array();
-    for (const IntervalSchedule& iv : s.intervals) {
-        Json o = Json::object();
-        o.set("start", iv.start);
-        o.set("end", iv.end);
-        o.set("koma", iv.koma);
-        o.set("inbetweens", Json::array_of(iv.inbetweens));
-        o.set("fast", iv.fast);
-        o.set("omitted", iv.omitted ? Json(Json::Array{Json(iv.omitted->first), Json(iv.omitted->last)}) : Json());
-        o.set("obake", Json::array_of(iv.obake));
-        o.set("spacing", iv.spacing);
-        o.set("curve", iv.curve);
-        o.set("hold", iv.hold);
-        o.set("count_capped", iv.count_capped);
-        o.set("requested", iv.requested);
-        o.set("relaxation", iv.relaxation);
-        ivs.push_back(o);
-    }
-    j.set("intervals", ivs);
+    for (const IntervalSchedule& iv : s.intervals)
+        ivs.push_back(Json{{"start", iv.start},
+                           {"end", iv.end},
+                           {"koma", iv.koma},
+                           {"inbetweens", iv.inbetweens},
+                           {"fast", iv.fast},
+                           {"omitted", iv.omitted ? frame_range(*iv.omitted) : Json()},
+                           {"obake", iv.obake},
+                           {"spacing", iv.spacing},
+                           {"curve", iv.curve},
+                           {"hold", iv.hold},
+                           {"count_capped", iv.count_capped},
+                           {"requested", iv.requested},
+                           {"relaxation", iv.relaxation}});
+    j["intervals"] = std::move(ivs);
     Json ds = Json::array();
-    for (const Drawing& d : s.drawings) {
-        Json o = Json::object();
-        o.set("source_frame", d.source_frame);
-        o.set("out_frame", d.out_frame);
-        o.set("hold", d.hold);
-        o.set("role", to_string(d.role));
-        o.set("interval", d.interval);
-        o.set("cut", d.cut);
-        ds.push_back(o);
-    }
-    j.set("drawings", ds);
+    for (const Drawing& d : s.drawings)
+        ds.push_back(Json{{"source_frame", d.source_frame}, {"out_frame", d.out_frame}, {"hold", d.hold},
+                          {"role", to_string(d.role)},      {"interval", d.interval},   {"cut", d.cut}});
+    j["drawings"] = std::move(ds);
     Json cs = Json::array();
-    for (const Cut& c : s.cuts) {
-        Json o = Json::object();
-        o.set("out_start", c.out_start);
-        o.set("out_end", c.out_end);
-        o.set("camera", camera_json(c.camera));
-        cs.push_back(o);
-    }
-    j.set("cuts", cs);
-    j.set("settings", s.settings);
-    j.set("notices", Json::array_of(s.notices));
+    for (const Cut& c : s.cuts)
+        cs.push_back(Json{{"out_start", c.out_start}, {"out_end", c.out_end}, {"camera", camera_json(c.camera)}});
+    j["cuts"] = std::move(cs);
+    j["settings"] = detail::parse_json(s.settings_json, "the schedule's settings");
+    j["notices"] = s.notices;
     return j;
 }
 
-Schedule schedule_from_json(const Json& j, const std::string& file) {
-    Reader r{file};
+Schedule schedule_from(const Json& j, const std::string& text, const std::string& file) {
+    Reader r{file, text};
     Schedule s;
-    if (!j.is_object()) r.fail(j, "(top)", "expected a JSON object");
-    if (r.string(j, "format", "") != "monaca.schedule") r.fail(r.member(j, "format", ""), "format", "expected \"monaca.schedule\"");
+    if (!j.is_object()) r.fail("(top)", "expected a JSON object");
+    if (r.string(j, "format", "") != "monaca.schedule") r.fail("format", "expected \"monaca.schedule\"");
     const int version = r.integer(j, "version", "");
-    if (version != 1) r.fail(r.member(j, "version", ""), "version", "version " + std::to_string(version) + " is not supported (this reader knows version 1)");
+    if (version != 1) r.fail("version", "version " + std::to_string(version) + " is not supported (this reader knows version 1)");
     const Json& src = r.member(j, "source", "");
     s.source.path = r.string(src, "path", "source");
     s.source.fps = r.number(src, "fps", "source");
@@ -297,75 +273,70 @@ Schedule schedule_from_json(const Json& j, const std::string& file) {
     s.source.height = r.number(src, "height", "source");
     s.source.file_fps = r.number(src, "file_fps", "source");
     s.source.file_frames = r.integer(src, "file_frames", "source");
-    if (src.find("first_frame")) s.source.first_frame = r.integer(src, "first_frame", "source");
-    if (!(s.source.fps > 0)) r.fail(r.member(src, "fps", "source"), "source.fps", "must be greater than 0");
+    if (src.contains("first_frame")) s.source.first_frame = r.integer(src, "first_frame", "source");
+    if (!(s.source.fps > 0)) r.fail("source.fps", "must be greater than 0");
     s.fps_out = r.number(j, "fps_out", "");
-    if (!(s.fps_out >= 1 && s.fps_out <= 1000)) r.fail(r.member(j, "fps_out", ""), "fps_out", "must be in [1, 1000]");
+    if (!(s.fps_out >= 1 && s.fps_out <= 1000)) r.fail("fps_out", "must be in [1, 1000]");
     s.method = r.string(j, "method", "");
     s.keyposes = r.ints(j, "keyposes", "");
     // Additions to version 1 (spec §6): optional for a reader.
-    if (j.find("keyposes_kind")) {
-        const Json::Array& kinds = r.array(j, "keyposes_kind", "");
-        for (const Json& k : kinds) {
-            if (!k.is_string()) r.fail(k, "keyposes_kind", "expected strings");
-            s.keyposes_kind.push_back(k.as_string());
+    if (j.contains("keyposes_kind")) {
+        const Json& kinds = r.array(j, "keyposes_kind", "");
+        for (std::size_t i = 0; i < kinds.size(); ++i) {
+            if (!kinds[i].is_string()) r.fail(item("keyposes_kind", i), "expected strings");
+            s.keyposes_kind.push_back(kinds[i].get<std::string>());
         }
     }
-    if (j.find("takes")) {
-        const Json::Array& takes = r.array(j, "takes", "");
+    if (j.contains("takes")) {
+        const Json& takes = r.array(j, "takes", "");
         for (std::size_t i = 0; i < takes.size(); ++i) {
-            const std::string p = "takes[" + std::to_string(i) + "]";
-            if (!takes[i].is_array() || takes[i].as_array().size() != 2) r.fail(takes[i], p, "expected [first, last]");
-            int v[2];
-            for (int e = 0; e < 2; ++e) {
-                const Json& x = takes[i].as_array()[static_cast<std::size_t>(e)];
-                if (!x.is_number() || x.as_number() != std::floor(x.as_number()) || std::abs(x.as_number()) > 2e9)
-                    r.fail(x, p, "expected whole numbers");
-                v[e] = static_cast<int>(x.as_number());
-            }
-            s.takes.push_back(FrameRange{v[0], v[1]});
+            const std::string p = item("takes", i);
+            if (!takes[i].is_array() || takes[i].size() != 2) r.fail(p, "expected [first, last]");
+            for (std::size_t e = 0; e < 2; ++e)
+                if (!whole(takes[i][e])) r.fail(item(p, e), "expected whole numbers");
+            s.takes.push_back(FrameRange{static_cast<int>(takes[i][0].get<double>()), static_cast<int>(takes[i][1].get<double>())});
         }
     }
-    if (j.find("defects")) {
-        const Json::Array& defects = r.array(j, "defects", "");
+    if (j.contains("defects")) {
+        const Json& defects = r.array(j, "defects", "");
         for (std::size_t i = 0; i < defects.size(); ++i) {
-            const std::string p = "defects[" + std::to_string(i) + "]";
+            const std::string p = item("defects", i);
             ScheduleDefect d;
             d.kind = r.string(defects[i], "kind", p);
             d.action = r.string(defects[i], "action", p);
             const std::vector<int> v = r.ints(defects[i], "frames", p);
-            if (v.size() != 2) r.fail(r.member(defects[i], "frames", p), p + ".frames", "expected [first, last]");
+            if (v.size() != 2) r.fail(p + ".frames", "expected [first, last]");
             d.frames = FrameRange{v[0], v[1]};
             s.defects.push_back(d);
         }
     }
-    const Json::Array& ivs = r.array(j, "intervals", "");
+    const Json& ivs = r.array(j, "intervals", "");
     for (std::size_t i = 0; i < ivs.size(); ++i) {
-        const std::string p = "intervals[" + std::to_string(i) + "]";
+        const std::string p = item("intervals", i);
+        const Json& o = ivs[i];
         IntervalSchedule iv;
-        iv.start = r.integer(ivs[i], "start", p);
-        iv.end = r.integer(ivs[i], "end", p);
-        iv.koma = r.integer(ivs[i], "koma", p);
-        iv.inbetweens = r.ints(ivs[i], "inbetweens", p);
-        iv.fast = r.boolean(ivs[i], "fast", p);
-        const Json& om = r.member(ivs[i], "omitted", p);
-        if (!om.is_null()) {
-            std::vector<int> v = r.ints(ivs[i], "omitted", p);
-            if (v.size() != 2 || v[1] < v[0]) r.fail(om, p + ".omitted", "expected null or [first, last]");
+        iv.start = r.integer(o, "start", p);
+        iv.end = r.integer(o, "end", p);
+        iv.koma = r.integer(o, "koma", p);
+        iv.inbetweens = r.ints(o, "inbetweens", p);
+        iv.fast = r.boolean(o, "fast", p);
+        if (!r.member(o, "omitted", p).is_null()) {
+            std::vector<int> v = r.ints(o, "omitted", p);
+            if (v.size() != 2 || v[1] < v[0]) r.fail(p + ".omitted", "expected null or [first, last]");
             iv.omitted = FrameRange{v[0], v[1]};
         }
-        iv.obake = r.ints(ivs[i], "obake", p);
-        iv.spacing = r.string(ivs[i], "spacing", p);
-        if (ivs[i].find("curve")) iv.curve = r.string(ivs[i], "curve", p);
-        if (ivs[i].find("hold")) iv.hold = r.string(ivs[i], "hold", p);
-        if (ivs[i].find("count_capped")) iv.count_capped = r.boolean(ivs[i], "count_capped", p);
-        iv.requested = ivs[i].find("requested") ? r.integer(ivs[i], "requested", p) : static_cast<int>(iv.inbetweens.size());
-        if (ivs[i].find("relaxation")) iv.relaxation = r.string(ivs[i], "relaxation", p);
+        iv.obake = r.ints(o, "obake", p);
+        iv.spacing = r.string(o, "spacing", p);
+        if (o.contains("curve")) iv.curve = r.string(o, "curve", p);
+        if (o.contains("hold")) iv.hold = r.string(o, "hold", p);
+        if (o.contains("count_capped")) iv.count_capped = r.boolean(o, "count_capped", p);
+        iv.requested = o.contains("requested") ? r.integer(o, "requested", p) : static_cast<int>(iv.inbetweens.size());
+        if (o.contains("relaxation")) iv.relaxation = r.string(o, "relaxation", p);
         s.intervals.push_back(iv);
     }
-    const Json::Array& ds = r.array(j, "drawings", "");
+    const Json& ds = r.array(j, "drawings", "");
     for (std::size_t i = 0; i < ds.size(); ++i) {
-        const std::string p = "drawings[" + std::to_string(i) + "]";
+        const std::string p = item("drawings", i);
         Drawing d;
         d.source_frame = r.integer(ds[i], "source_frame", p);
         d.out_frame = r.integer(ds[i], "out_frame", p);
@@ -374,14 +345,14 @@ Schedule schedule_from_json(const Json& j, const std::string& file) {
         if (role == "key") d.role = DrawingRole::Key;
         else if (role == "inbetween") d.role = DrawingRole::Inbetween;
         else if (role == "obake") d.role = DrawingRole::Obake;
-        else r.fail(r.member(ds[i], "role", p), p + ".role", "expected \"key\", \"inbetween\" or \"obake\"");
+        else r.fail(p + ".role", "expected \"key\", \"inbetween\" or \"obake\"");
         d.interval = r.integer(ds[i], "interval", p);
         d.cut = r.integer(ds[i], "cut", p);
         s.drawings.push_back(d);
     }
-    const Json::Array& cs = r.array(j, "cuts", "");
+    const Json& cs = r.array(j, "cuts", "");
     for (std::size_t i = 0; i < cs.size(); ++i) {
-        const std::string p = "cuts[" + std::to_string(i) + "]";
+        const std::string p = item("cuts", i);
         Cut c;
         c.out_start = r.integer(cs[i], "out_start", p);
         c.out_end = r.integer(cs[i], "out_end", p);
@@ -391,19 +362,20 @@ Schedule schedule_from_json(const Json& j, const std::string& file) {
         c.camera.target = r.vec(cam, "target", cp);
         c.camera.up = r.vec(cam, "up", cp);
         c.camera.fov_deg = r.number(cam, "fov_deg", cp);
-        if (cam.find("orthographic")) c.camera.orthographic = r.boolean(cam, "orthographic", cp);
-        if (cam.find("ortho_scale")) c.camera.ortho_scale = r.number(cam, "ortho_scale", cp);
+        if (cam.contains("orthographic")) c.camera.orthographic = r.boolean(cam, "orthographic", cp);
+        if (cam.contains("ortho_scale")) c.camera.ortho_scale = r.number(cam, "ortho_scale", cp);
         try {
             c.camera.validate();
         } catch (const SettingsError& e) {
-            r.fail(cam, cp, e.what());
+            r.fail(cp, e.what());
         }
         s.cuts.push_back(c);
     }
-    if (const Json* st = j.find("settings")) s.settings = *st;
-    if (j.find("notices"))
+    // The settings are kept as written: the file of another version may name other ones.
+    if (j.contains("settings")) s.settings_json = detail::dump_json(j["settings"]);
+    if (j.contains("notices"))
         for (const Json& n : r.array(j, "notices", ""))
-            if (n.is_string()) s.notices.push_back(n.as_string());
+            if (n.is_string()) s.notices.push_back(n.get<std::string>());
     try {
         s.validate();
     } catch (const InputError& e) {
@@ -412,10 +384,12 @@ Schedule schedule_from_json(const Json& j, const std::string& file) {
     return s;
 }
 
-std::string format_schedule(const Schedule& schedule) { return schedule_to_json(schedule).dump(2); }
+}  // namespace
+
+std::string format_schedule(const Schedule& schedule) { return detail::dump_json(schedule_json(schedule)); }
 
 Schedule parse_schedule(const std::string& text, const std::string& source_name) {
-    return schedule_from_json(Json::parse(text, source_name), source_name);
+    return schedule_from(detail::parse_json(text, source_name), text, source_name);
 }
 
 std::string schedule_id(const Schedule& schedule) { return detail::sha256_hex(format_schedule(schedule)); }

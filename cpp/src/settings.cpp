@@ -1,6 +1,7 @@
 #include "monaca/settings.hpp"
 
 #include "monaca/error.hpp"
+#include "json_text.hpp"
 
 #include <cmath>
 #include <functional>
@@ -26,11 +27,19 @@ Method method_from_string(const std::string& name, const char* parameter) {
 
 namespace {
 
+using detail::Json;
+
 struct Field {
     SettingInfo info;
-    std::function<Json(const Settings&)> get;
-    std::function<void(Settings&, const Json&)> set;
+    std::function<SettingValue(const Settings&)> get;
+    std::function<void(Settings&, const SettingValue&)> set;
 };
+
+// A whole number or a double as a double (a float setting takes either).
+const double* number_of(const SettingValue& v, double& out) {
+    if (const int* i = std::get_if<int>(&v)) return &(out = *i);
+    return std::get_if<double>(&v);
+}
 
 std::string range_text(double lo, double hi) {
     std::ostringstream os;
@@ -42,12 +51,14 @@ template <class Acc>
 Field number(const char* name, Acc acc, double lo, double hi, const char* help) {
     Settings d;
     Field f;
-    f.info = {name, "float", Json(acc(d)), lo, hi, {}, help};
-    f.get = [acc](const Settings& s) { return Json(acc(const_cast<Settings&>(s))); };
-    f.set = [acc, name, lo, hi](Settings& s, const Json& v) {
-        if (!v.is_number()) throw SettingsError(name, "expected a number in " + range_text(lo, hi));
-        require_range(name, v.as_number(), lo, hi);
-        acc(s) = v.as_number();
+    f.info = {name, "float", SettingValue(acc(d)), lo, hi, {}, help};
+    f.get = [acc](const Settings& s) { return SettingValue(acc(const_cast<Settings&>(s))); };
+    f.set = [acc, name, lo, hi](Settings& s, const SettingValue& v) {
+        double buf = 0.0;
+        const double* x = number_of(v, buf);
+        if (!x) throw SettingsError(name, "expected a number in " + range_text(lo, hi));
+        require_range(name, *x, lo, hi);
+        acc(s) = *x;
     };
     return f;
 }
@@ -56,13 +67,14 @@ template <class Acc>
 Field integer(const char* name, Acc acc, int lo, int hi, const char* help) {
     Settings d;
     Field f;
-    f.info = {name, "int", Json(acc(d)), static_cast<double>(lo), static_cast<double>(hi), {}, help};
-    f.get = [acc](const Settings& s) { return Json(acc(const_cast<Settings&>(s))); };
-    f.set = [acc, name, lo, hi](Settings& s, const Json& v) {
-        if (!v.is_number() || v.as_number() != std::floor(v.as_number()))
-            throw SettingsError(name, "expected a whole number in " + range_text(lo, hi));
-        require_range(name, v.as_number(), static_cast<double>(lo), static_cast<double>(hi));
-        acc(s) = static_cast<int>(v.as_number());
+    f.info = {name, "int", SettingValue(acc(d)), static_cast<double>(lo), static_cast<double>(hi), {}, help};
+    f.get = [acc](const Settings& s) { return SettingValue(acc(const_cast<Settings&>(s))); };
+    f.set = [acc, name, lo, hi](Settings& s, const SettingValue& v) {
+        double buf = 0.0;
+        const double* x = number_of(v, buf);
+        if (!x || *x != std::floor(*x)) throw SettingsError(name, "expected a whole number in " + range_text(lo, hi));
+        require_range(name, *x, static_cast<double>(lo), static_cast<double>(hi));
+        acc(s) = static_cast<int>(*x);
     };
     return f;
 }
@@ -71,11 +83,12 @@ template <class Acc>
 Field boolean(const char* name, Acc acc, const char* help) {
     Settings d;
     Field f;
-    f.info = {name, "bool", Json(static_cast<bool>(acc(d))), 0, 1, {}, help};
-    f.get = [acc](const Settings& s) { return Json(static_cast<bool>(acc(const_cast<Settings&>(s)))); };
-    f.set = [acc, name](Settings& s, const Json& v) {
-        if (!v.is_bool()) throw SettingsError(name, "expected true or false");
-        acc(s) = v.as_bool();
+    f.info = {name, "bool", SettingValue(static_cast<bool>(acc(d))), 0, 1, {}, help};
+    f.get = [acc](const Settings& s) { return SettingValue(static_cast<bool>(acc(const_cast<Settings&>(s)))); };
+    f.set = [acc, name](Settings& s, const SettingValue& v) {
+        const bool* b = std::get_if<bool>(&v);
+        if (!b) throw SettingsError(name, "expected true or false");
+        acc(s) = *b;
     };
     return f;
 }
@@ -84,11 +97,12 @@ template <class Acc, class ToS, class FromS>
 Field choice(const char* name, Acc acc, ToS to_s, FromS from_s, std::vector<std::string> choices, const char* help) {
     Settings d;
     Field f;
-    f.info = {name, "choice", Json(std::string(to_s(acc(d)))), 0, 0, choices, help};
-    f.get = [acc, to_s](const Settings& s) { return Json(std::string(to_s(acc(const_cast<Settings&>(s))))); };
-    f.set = [acc, from_s, name](Settings& s, const Json& v) {
-        if (!v.is_string()) throw SettingsError(name, "expected a name");
-        acc(s) = from_s(v.as_string(), name);
+    f.info = {name, "choice", SettingValue(std::string(to_s(acc(d)))), 0, 0, choices, help};
+    f.get = [acc, to_s](const Settings& s) { return SettingValue(std::string(to_s(acc(const_cast<Settings&>(s))))); };
+    f.set = [acc, from_s, name](Settings& s, const SettingValue& v) {
+        const std::string* n = std::get_if<std::string>(&v);
+        if (!n) throw SettingsError(name, "expected a name");
+        acc(s) = from_s(*n, name);
     };
     return f;
 }
@@ -194,24 +208,19 @@ const Field& field(const std::string& name) {
     throw SettingsError(name, "unknown setting; known settings: " + names);
 }
 
+Json vec3(const Vec3& v) { return Json::array({v.x, v.y, v.z}); }
+
 Json camera_to_json(const Camera& c) {
-    Json j = Json::object();
-    auto v = [](const Vec3& x) { return Json(Json::Array{Json(x.x), Json(x.y), Json(x.z)}); };
-    j.set("position", v(c.position));
-    j.set("target", v(c.target));
-    j.set("up", v(c.up));
-    j.set("fov_deg", c.fov_deg);
-    j.set("orthographic", c.orthographic);
-    j.set("ortho_scale", c.ortho_scale);
-    return j;
+    return Json{{"position", vec3(c.position)}, {"target", vec3(c.target)}, {"up", vec3(c.up)},
+                {"fov_deg", c.fov_deg},        {"orthographic", c.orthographic}, {"ortho_scale", c.ortho_scale}};
 }
 
 Vec3 vec_from(const Json& j, const std::string& name) {
-    if (!j.is_array() || j.as_array().size() != 3) throw SettingsError(name, "expected 3 numbers");
+    if (!j.is_array() || j.size() != 3) throw SettingsError(name, "expected 3 numbers");
     Vec3 v;
-    for (int i = 0; i < 3; ++i) {
-        if (!j.as_array()[static_cast<std::size_t>(i)].is_number()) throw SettingsError(name, "expected 3 numbers");
-        v[i] = j.as_array()[static_cast<std::size_t>(i)].as_number();
+    for (std::size_t i = 0; i < 3; ++i) {
+        if (!j[i].is_number()) throw SettingsError(name, "expected 3 numbers");
+        v[static_cast<int>(i)] = j[i].get<double>();
     }
     return v;
 }
@@ -219,12 +228,32 @@ Vec3 vec_from(const Json& j, const std::string& name) {
 std::vector<int> ints_from(const Json& j, const std::string& name) {
     if (!j.is_array()) throw SettingsError(name, "expected a list of frame numbers");
     std::vector<int> out;
-    for (const Json& v : j.as_array()) {
-        if (!v.is_number() || v.as_number() != std::floor(v.as_number()) || v.as_number() < 0 || v.as_number() > 2e9)
-            throw SettingsError(name, "expected whole, non-negative frame numbers");
-        out.push_back(static_cast<int>(v.as_number()));
+    for (const Json& v : j) {
+        const double x = v.is_number() ? v.get<double>() : -1.0;
+        if (x != std::floor(x) || x < 0 || x > 2e9) throw SettingsError(name, "expected whole, non-negative frame numbers");
+        out.push_back(static_cast<int>(x));
     }
     return out;
+}
+
+Json to_json(const SettingValue& v) {
+    return std::visit([](const auto& x) { return Json(x); }, v);
+}
+
+// Sets a scalar from JSON; the setter names the setting and the type it expected.
+void set_from_json(Settings& s, const std::string& name, const Json& v) {
+    const Field& f = field(name);
+    if (v.is_boolean()) return f.set(s, v.get<bool>());
+    if (v.is_number_integer() && v.get<double>() >= -2147483648.0 && v.get<double>() <= 2147483647.0)
+        return f.set(s, static_cast<int>(v.get<std::int64_t>()));
+    if (v.is_number()) return f.set(s, v.get<double>());
+    if (v.is_string()) return f.set(s, v.get<std::string>());
+    // null, a list or an object: no setting takes one; a value of no type gives the message.
+    const SettingInfo& i = f.info;
+    if (i.type == "bool") throw SettingsError(name, "expected true or false");
+    if (i.type == "choice") throw SettingsError(name, "expected a name");
+    throw SettingsError(name, std::string(i.type == "int" ? "expected a whole number in " : "expected a number in ") +
+                                  range_text(i.min, i.max));
 }
 
 }  // namespace
@@ -238,8 +267,8 @@ const std::vector<SettingInfo>& setting_infos() {
     return infos;
 }
 
-void set_setting(Settings& s, const std::string& name, const Json& value) { field(name).set(s, value); }
-Json get_setting(const Settings& s, const std::string& name) { return field(name).get(s); }
+void set_setting(Settings& s, const std::string& name, const SettingValue& value) { field(name).set(s, value); }
+SettingValue get_setting(const Settings& s, const std::string& name) { return field(name).get(s); }
 
 void Settings::validate() const {
     // Scalars: the table's ranges (a value set directly in C++ is checked here too).
@@ -267,112 +296,104 @@ void Settings::validate() const {
     }
 }
 
-Json settings_to_json(const Settings& s) {
+namespace {
+
+Json settings_json(const Settings& s) {
     Json root = Json::object();
     for (const Field& f : fields()) {
         const std::string& n = f.info.name;
         const std::size_t dot = n.find('.');
-        if (dot == std::string::npos) {
-            root.set(n, f.get(s));
-            continue;
-        }
-        const std::string group = n.substr(0, dot), key = n.substr(dot + 1);
-        Json g = root.find(group) ? *root.find(group) : Json::object();
-        g.set(key, f.get(s));
-        root.set(group, g);
+        if (dot == std::string::npos) root[n] = to_json(f.get(s));
+        else root[n.substr(0, dot)][n.substr(dot + 1)] = to_json(f.get(s));
     }
-    Json kp = *root.find("keyposes");
-    kp.set("fixed", Json::array_of(s.fixed_keyposes));
-    kp.set("frames", Json::array_of(s.keyposes_frames));
-    root.set("keyposes", kp);
-    root.set("camera", s.camera ? camera_to_json(*s.camera) : Json());
-    Json face = Json::object();
-    face.set("joint", s.face_joint);
-    face.set("axis", Json(Json::Array{Json(s.face_axis.x), Json(s.face_axis.y), Json(s.face_axis.z)}));
-    root.set("face", face);
-    Json ct = *root.find("contacts");
+    root["keyposes"]["fixed"] = s.fixed_keyposes;
+    root["keyposes"]["frames"] = s.keyposes_frames;
+    root["camera"] = s.camera ? camera_to_json(*s.camera) : Json();
+    root["face"] = Json{{"joint", s.face_joint}, {"axis", vec3(s.face_axis)}};
+    Json& spans = root["contacts"]["spans"];
     if (s.contact_spans) {
-        Json feet = Json::array();
+        spans = Json::array();
         for (const auto& foot : *s.contact_spans) {
-            Json spans = Json::array();
-            for (const FrameRange& r : foot) spans.push_back(Json(Json::Array{Json(r.first), Json(r.last)}));
-            feet.push_back(spans);
+            Json one = Json::array();
+            for (const FrameRange& r : foot) one.push_back(Json::array({r.first, r.last}));
+            spans.push_back(std::move(one));
         }
-        ct.set("spans", feet);
-    } else {
-        ct.set("spans", Json());
     }
-    root.set("contacts", ct);
-    Json roles = Json::object();
-    for (const auto& [k, v] : s.roles) roles.set(k, v);
-    root.set("roles", roles);
+    root["roles"] = Json::object();
+    for (const auto& [k, v] : s.roles) root["roles"][k] = v;
     Json ivs = Json::array();
     for (const IntervalOverride& o : s.intervals) {
         Json j = Json::object();
-        j.set("interval", o.interval);
-        if (o.koma) j.set("koma", *o.koma);
-        if (o.count) j.set("count", *o.count);
-        if (o.hold) j.set("hold", to_string(*o.hold));
-        if (o.curve) j.set("curve", to_string(*o.curve));
-        if (o.spacing) j.set("spacing", to_string(*o.spacing));
-        if (o.fast) j.set("fast", *o.fast);
-        if (o.omission) j.set("omission", *o.omission);
-        if (o.twist_omission) j.set("twist_omission", *o.twist_omission);
-        if (o.hand_pinning) j.set("hand_pinning", *o.hand_pinning);
-        if (o.foot_pinning) j.set("foot_pinning", *o.foot_pinning);
-        ivs.push_back(j);
+        j["interval"] = o.interval;
+        if (o.koma) j["koma"] = *o.koma;
+        if (o.count) j["count"] = *o.count;
+        if (o.hold) j["hold"] = to_string(*o.hold);
+        if (o.curve) j["curve"] = to_string(*o.curve);
+        if (o.spacing) j["spacing"] = to_string(*o.spacing);
+        if (o.fast) j["fast"] = *o.fast;
+        if (o.omission) j["omission"] = *o.omission;
+        if (o.twist_omission) j["twist_omission"] = *o.twist_omission;
+        if (o.hand_pinning) j["hand_pinning"] = *o.hand_pinning;
+        if (o.foot_pinning) j["foot_pinning"] = *o.foot_pinning;
+        ivs.push_back(std::move(j));
     }
-    root.set("intervals", ivs);
+    root["intervals"] = std::move(ivs);
     return root;
 }
 
-Settings settings_from_json(const Json& j) {
+Settings settings_from(const Json& j) {
     Settings s;
     if (!j.is_object()) throw SettingsError("settings", "expected an object of setting groups");
-    for (const auto& [group, value] : j.as_object()) {
+    for (const auto& gv : j.items()) {
+        const std::string& group = gv.key();
+        const Json& value = gv.value();
         if (group == "camera") {
             if (value.is_null()) continue;
             Camera c;
             if (!value.is_object()) throw SettingsError("camera", "expected an object or null");
-            for (const auto& [k, v] : value.as_object()) {
+            for (const auto& kv : value.items()) {
+                const std::string& k = kv.key();
+                const Json& v = kv.value();
                 if (k == "position") c.position = vec_from(v, "camera.position");
                 else if (k == "target") c.target = vec_from(v, "camera.target");
                 else if (k == "up") c.up = vec_from(v, "camera.up");
-                else if (k == "fov_deg" && v.is_number()) c.fov_deg = v.as_number();
-                else if (k == "orthographic" && v.is_bool()) c.orthographic = v.as_bool();
-                else if (k == "ortho_scale" && v.is_number()) c.ortho_scale = v.as_number();
+                else if (k == "fov_deg" && v.is_number()) c.fov_deg = v.get<double>();
+                else if (k == "orthographic" && v.is_boolean()) c.orthographic = v.get<bool>();
+                else if (k == "ortho_scale" && v.is_number()) c.ortho_scale = v.get<double>();
                 else throw SettingsError("camera." + k, "unknown field or wrong type");
             }
             c.validate();
             s.camera = c;
         } else if (group == "face") {
             if (!value.is_object()) throw SettingsError("face", "expected {\"joint\": name, \"axis\": [x, y, z]}");
-            for (const auto& [k, v] : value.as_object()) {
-                if (k == "joint" && v.is_string()) s.face_joint = v.as_string();
+            for (const auto& kv : value.items()) {
+                const std::string& k = kv.key();
+                const Json& v = kv.value();
+                if (k == "joint" && v.is_string()) s.face_joint = v.get<std::string>();
                 else if (k == "axis") s.face_axis = vec_from(v, "face.axis");
                 else throw SettingsError("face." + k, "unknown field or wrong type");
             }
             if (!(glm::length(s.face_axis) > 0.0)) throw SettingsError("face.axis", "must not be zero");
         } else if (group == "roles") {
             if (!value.is_object()) throw SettingsError("roles", "expected an object of role: joint name");
-            for (const auto& [k, v] : value.as_object()) {
-                if (!v.is_string()) throw SettingsError("roles." + k, "expected a joint name");
-                s.roles[k] = v.as_string();
+            for (const auto& kv : value.items()) {
+                if (!kv.value().is_string()) throw SettingsError("roles." + kv.key(), "expected a joint name");
+                s.roles[kv.key()] = kv.value().get<std::string>();
             }
         } else if (group == "intervals") {
             if (!value.is_array()) throw SettingsError("intervals", "expected a list of per-interval overrides");
-            for (std::size_t i = 0; i < value.as_array().size(); ++i) {
-                const Json& o = value.as_array()[i];
+            for (std::size_t i = 0; i < value.size(); ++i) {
+                const Json& o = value[i];
                 const std::string p = "intervals[" + std::to_string(i) + "]";
                 if (!o.is_object()) throw SettingsError(p, "expected an object");
                 IntervalOverride ov;
-                for (const auto& kv : o.as_object()) {  // not a structured binding: lambdas below capture v
-                    const std::string& k = kv.first;
-                    const Json& v = kv.second;
+                for (const auto& kv : o.items()) {
+                    const std::string& k = kv.key();
+                    const Json& v = kv.value();
                     const std::string n = p + "." + k;
                     auto num = [&] {
                         if (!v.is_number()) throw SettingsError(n, "expected a number");
-                        return v.as_number();
+                        return v.get<double>();
                     };
                     auto whole = [&] {
                         const double x = num();
@@ -380,12 +401,12 @@ Settings settings_from_json(const Json& j) {
                         return static_cast<int>(x);
                     };
                     auto flag = [&] {
-                        if (!v.is_bool()) throw SettingsError(n, "expected true or false");
-                        return v.as_bool();
+                        if (!v.is_boolean()) throw SettingsError(n, "expected true or false");
+                        return v.get<bool>();
                     };
                     auto name = [&] {
                         if (!v.is_string()) throw SettingsError(n, "expected a name");
-                        return v.as_string();
+                        return v.get<std::string>();
                     };
                     if (k == "interval") ov.interval = whole();
                     else if (k == "koma") ov.koma = whole();
@@ -403,30 +424,42 @@ Settings settings_from_json(const Json& j) {
                 s.intervals.push_back(ov);
             }
         } else if (value.is_object()) {
-            for (const auto& [k, v] : value.as_object()) {
+            for (const auto& kv : value.items()) {
+                const std::string& k = kv.key();
+                const Json& v = kv.value();
                 if (group == "contacts" && k == "spans") {
                     if (v.is_null()) continue;
-                    if (!v.is_array() || v.as_array().size() != 2)
+                    if (!v.is_array() || v.size() != 2)
                         throw SettingsError("contacts.spans", "expected null or two lists (left, right) of [first, last]");
                     std::array<std::vector<FrameRange>, 2> feet;
-                    for (std::size_t side = 0; side < 2; ++side)
-                        for (const Json& span : v.as_array()[side].is_array() ? v.as_array()[side].as_array() : Json::Array{Json()}) {
+                    for (std::size_t side = 0; side < 2; ++side) {
+                        if (!v[side].is_array()) throw SettingsError("contacts.spans", "expected a list of [first, last] per foot");
+                        for (const Json& span : v[side]) {
                             const std::vector<int> r = ints_from(span, "contacts.spans");
                             if (r.size() != 2 || r[1] < r[0])
                                 throw SettingsError("contacts.spans", "each span is [first, last] with first <= last");
                             feet[side].push_back(FrameRange{r[0], r[1]});
                         }
+                    }
                     s.contact_spans = feet;
                 } else if (group == "keyposes" && k == "fixed") s.fixed_keyposes = ints_from(v, "keyposes.fixed");
                 else if (group == "keyposes" && k == "frames") s.keyposes_frames = ints_from(v, "keyposes.frames");
-                else set_setting(s, group + "." + k, v);
+                else set_from_json(s, group + "." + k, v);
             }
         } else {
-            set_setting(s, group, value);
+            set_from_json(s, group, value);
         }
     }
     s.validate();
     return s;
+}
+
+}  // namespace
+
+std::string format_settings(const Settings& settings) { return detail::dump_json(settings_json(settings)); }
+
+Settings parse_settings(const std::string& text, const std::string& source_name) {
+    return settings_from(detail::parse_json(text, source_name));
 }
 
 }  // namespace monaca

@@ -3,7 +3,7 @@ find_package(doctest CONFIG REQUIRED)
 # ctest reports each area separately.
 file(GLOB MONACA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(monaca_tests main.cpp ${MONACA_TEST_SOURCES})
-target_link_libraries(monaca_tests PRIVATE monaca doctest::doctest)
+target_link_libraries(monaca_tests PRIVATE monaca doctest::doctest nlohmann_json::nlohmann_json)
 target_compile_definitions(monaca_tests PRIVATE
   MONACA_SHARED_MOCAP="${CMAKE_SOURCE_DIR}/../shared/mocap")
 foreach(src ${MONACA_TEST_SOURCES})

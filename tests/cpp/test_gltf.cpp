@@ -1,16 +1,17 @@
-// The glTF writer (monaca/gltf.hpp). The asset is read back here with the project's own JSON
-// reader (monaca/json.hpp), independent of the nlohmann/json the writer builds it with, and
-// the binary chunk is decoded by hand from the GLB layout of glTF 2.0 §4.4. The independent
-// readers (pygltflib, Blender's importer) are in tests/python/test_gltf.py and tests/blender.
+// The glTF writer (monaca/gltf.hpp). The asset's JSON is read back here with nlohmann/json,
+// the library the writer builds it with, and the binary chunk is decoded by hand from the
+// GLB layout of glTF 2.0 §4.4; the independent readers (pygltflib, Blender's importer) are
+// in tests/python/test_gltf.py and tests/blender.
 #include "monaca/bvh.hpp"
 #include "monaca/error.hpp"
 #include "monaca/gltf.hpp"
-#include "monaca/json.hpp"
 #include "monaca/schedule.hpp"
 #include "monaca/timing.hpp"
 #include "test_helpers.hpp"
 
 #include "../../cpp/src/sha256.hpp"  // the private digest, checked against FIPS 180-4's examples
+
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdint>
@@ -21,6 +22,7 @@
 
 using namespace monaca;
 namespace fs = std::filesystem;
+using Json = nlohmann::json;
 
 namespace {
 
@@ -83,7 +85,7 @@ struct Glb {
         const std::uint32_t json_length = u32(bytes, 12);
         CHECK(u32(bytes, 16) == 0x4E4F534Au);  // "JSON"
         CHECK(json_length % 4 == 0);
-        json = Json::parse(bytes.substr(20, json_length), "glb");
+        json = Json::parse(bytes.substr(20, json_length));
         const std::size_t at = 20 + json_length;
         REQUIRE(bytes.size() >= at + 8);
         const std::uint32_t bin_length = u32(bytes, at);
@@ -93,15 +95,15 @@ struct Glb {
         bin = bytes.substr(at + 8, bin_length);
     }
 
-    const Json& at(const char* key, std::size_t i) const { return json.find(key)->as_array()[i]; }
+    const Json& at(const char* key, std::size_t i) const { return json.at(key)[i]; }
 
     /// The floats of accessor `a` (componentType FLOAT, tightly packed).
     std::vector<float> floats(int a) const {
         const Json& acc = at("accessors", static_cast<std::size_t>(a));
-        CHECK(acc.find("componentType")->as_number() == 5126);
-        const Json& view = at("bufferViews", static_cast<std::size_t>(acc.find("bufferView")->as_number()));
-        const auto offset = static_cast<std::size_t>(view.find("byteOffset")->as_number());
-        const auto length = static_cast<std::size_t>(view.find("byteLength")->as_number());
+        CHECK(acc.at("componentType").get<double>() == 5126);
+        const Json& view = at("bufferViews", static_cast<std::size_t>(acc.at("bufferView").get<double>()));
+        const auto offset = static_cast<std::size_t>(view.at("byteOffset").get<double>());
+        const auto length = static_cast<std::size_t>(view.at("byteLength").get<double>());
         CHECK(offset % 4 == 0);
         REQUIRE(offset + length <= bin.size());
         std::vector<float> out(length / 4);
@@ -110,28 +112,28 @@ struct Glb {
     }
 };
 
-int number(const Json& j, const char* key) { return static_cast<int>(j.find(key)->as_number()); }
+int number(const Json& j, const char* key) { return static_cast<int>(j.at(key).get<double>()); }
 
 }  // namespace
 
 TEST_CASE("glTF: one STEP animation, a key per drawing at out_frame / fps_out, the poses of the drawings") {
     const Fixture fx;
     const Glb g(format_gltf(fx.schedule, fx.drawings));
-    CHECK(g.json.find("asset")->find("version")->as_string() == "2.0");
+    CHECK(g.json.at("asset").at("version").get<std::string>() == "2.0");
     const int J = fx.drawings.num_joints();
     const auto D = fx.schedule.drawings.size();
-    REQUIRE(g.json.find("animations")->as_array().size() == 1);
+    REQUIRE(g.json.at("animations").size() == 1);
     const Json& anim = g.at("animations", 0);
-    const auto& samplers = anim.find("samplers")->as_array();
-    const auto& channels = anim.find("channels")->as_array();
+    const auto& samplers = anim.at("samplers");
+    const auto& channels = anim.at("channels");
     REQUIRE(samplers.size() == channels.size());
     int rotations = 0, translations = 0;
-    const int camera_node = static_cast<int>(g.json.find("nodes")->as_array().size()) - 1;
+    const int camera_node = static_cast<int>(g.json.at("nodes").size()) - 1;
     for (std::size_t c = 0; c < channels.size(); ++c) {
         const Json& s = samplers[static_cast<std::size_t>(number(channels[c], "sampler"))];
-        CHECK(s.find("interpolation")->as_string() == "STEP");
-        const int node = number(*channels[c].find("target"), "node");
-        const std::string path = channels[c].find("target")->find("path")->as_string();
+        CHECK(s.at("interpolation").get<std::string>() == "STEP");
+        const int node = number(channels[c].at("target"), "node");
+        const std::string path = channels[c].at("target").at("path").get<std::string>();
         const std::vector<float> times = g.floats(number(s, "input"));
         const std::vector<float> values = g.floats(number(s, "output"));
         if (node == camera_node) {
@@ -171,19 +173,19 @@ TEST_CASE("glTF: one STEP animation, a key per drawing at out_frame / fps_out, t
     CHECK(translations == 1);
 
     // The roles and the schedule's id in the extras, one entry per key.
-    const Json& extras = *anim.find("extras")->find("monaca");
-    CHECK(extras.find("schedule_id")->as_string() == schedule_id(fx.schedule));
-    const auto& roles = extras.find("drawings")->find("role")->as_array();
+    const Json& extras = anim.at("extras").at("monaca");
+    CHECK(extras.at("schedule_id").get<std::string>() == schedule_id(fx.schedule));
+    const auto& roles = extras.at("drawings").at("role");
     REQUIRE(roles.size() == D);
-    for (std::size_t k = 0; k < D; ++k) CHECK(roles[k].as_string() == to_string(fx.schedule.drawings[k].role));
-    CHECK(std::count_if(roles.begin(), roles.end(), [](const Json& r) { return r.as_string() == "obake"; }) == 1);
+    for (std::size_t k = 0; k < D; ++k) CHECK(roles[k].get<std::string>() == to_string(fx.schedule.drawings[k].role));
+    CHECK(std::count_if(roles.begin(), roles.end(), [](const Json& r) { return r.get<std::string>() == "obake"; }) == 1);
 }
 
 TEST_CASE("glTF: a skin whose inverse bind matrices undo the rest pose, a skinned mesh, the cut camera") {
     const Fixture fx;
     const Glb g(format_gltf(fx.schedule, fx.drawings));
     const Json& skin = g.at("skins", 0);
-    const auto& joints = skin.find("joints")->as_array();
+    const auto& joints = skin.at("joints");
     const int J = fx.drawings.num_joints();
     REQUIRE(static_cast<int>(joints.size()) == J);
     const std::vector<float> ibm = g.floats(number(skin, "inverseBindMatrices"));
@@ -194,14 +196,14 @@ TEST_CASE("glTF: a skin whose inverse bind matrices undo the rest pose, a skinne
         const int parent = fx.drawings.skeleton().parent(j);
         const Vec3 offset = fx.drawings.skeleton().joint(j).offset;
         rest[static_cast<std::size_t>(j)] = (parent < 0 ? Vec3(0.0) : rest[static_cast<std::size_t>(parent)]) + offset;
-        const Json& node = g.at("nodes", static_cast<std::size_t>(joints[static_cast<std::size_t>(j)].as_number()));
-        CHECK(node.find("name")->as_string() == fx.drawings.skeleton().joint(j).name);
-        const Json* t = node.find("translation");
-        const Vec3 written = t == nullptr ? Vec3(0.0)
-                                          : Vec3(t->as_array()[0].as_number(), t->as_array()[1].as_number(),
-                                                 t->as_array()[2].as_number());
+        const Json& node = g.at("nodes", static_cast<std::size_t>(joints[static_cast<std::size_t>(j)].get<double>()));
+        CHECK(node.at("name").get<std::string>() == fx.drawings.skeleton().joint(j).name);
+        const Vec3 written = !node.contains("translation")
+                                 ? Vec3(0.0)
+                                 : Vec3(node["translation"][0].get<double>(), node["translation"][1].get<double>(),
+                                        node["translation"][2].get<double>());
         CHECK_VEC3_NEAR(written, offset, 1e-12);
-        CHECK(node.find("rotation") == nullptr);  // the BVH rest pose: identity rotations
+        CHECK(!node.contains("rotation"));  // the BVH rest pose: identity rotations
     }
     for (int j = 0; j < J; ++j) {
         const float* m = ibm.data() + 16 * j;  // column-major: the translation is elements 12..14
@@ -212,7 +214,7 @@ TEST_CASE("glTF: a skin whose inverse bind matrices undo the rest pose, a skinne
         CHECK(m[15] == 1.0f);
     }
     const Json& mesh = g.at("meshes", 0);
-    const Json& attributes = *mesh.find("primitives")->as_array()[0].find("attributes");
+    const Json& attributes = mesh.at("primitives")[0].at("attributes");
     const std::vector<float> positions = g.floats(number(attributes, "POSITION"));
     const std::vector<float> weights = g.floats(number(attributes, "WEIGHTS_0"));
     REQUIRE(!positions.empty());
@@ -221,9 +223,9 @@ TEST_CASE("glTF: a skin whose inverse bind matrices undo the rest pose, a skinne
     for (std::size_t v = 0; v < weights.size(); v += 4) CHECK(weights[v] + weights[v + 1] + weights[v + 2] + weights[v + 3] == 1.0f);
 
     const Json& camera = g.at("cameras", 0);
-    CHECK(camera.find("type")->as_string() == "perspective");
-    CHECK(camera.find("perspective")->find("yfov")->as_number() == doctest::Approx(40.0 * M_PI / 180.0));
-    const auto& cuts = g.json.find("nodes")->as_array().back().find("extras")->find("monaca")->find("cuts")->as_array();
+    CHECK(camera.at("type").get<std::string>() == "perspective");
+    CHECK(camera.at("perspective").at("yfov").get<double>() == doctest::Approx(40.0 * M_PI / 180.0));
+    const auto& cuts = g.json.at("nodes").back().at("extras").at("monaca").at("cuts");
     REQUIRE(cuts.size() == 2);
     CHECK(number(cuts[1], "out_start") == fx.schedule.cuts[1].out_start);
 }
@@ -233,11 +235,11 @@ TEST_CASE("glTF: .gltf embeds the same buffer as a data URI; bad input is a clea
     GltfOptions text;
     text.binary = false;
     const std::string json = format_gltf(fx.schedule, fx.drawings, text);
-    const Json j = Json::parse(json, "a.gltf");
-    const std::string uri = j.find("buffers")->as_array()[0].find("uri")->as_string();
+    const Json j = Json::parse(json);
+    const std::string uri = j.at("buffers")[0].at("uri").get<std::string>();
     CHECK(uri.rfind("data:application/octet-stream;base64,", 0) == 0);
     const Glb g(format_gltf(fx.schedule, fx.drawings));
-    CHECK(static_cast<std::size_t>(j.find("buffers")->as_array()[0].find("byteLength")->as_number()) == g.bin.size());
+    CHECK(static_cast<std::size_t>(j.at("buffers")[0].at("byteLength").get<double>()) == g.bin.size());
     CHECK((uri.size() - std::strlen("data:application/octet-stream;base64,")) == (g.bin.size() + 2) / 3 * 4);
 
     const fs::path dir = fs::temp_directory_path() / "monaca_gltf_test";
@@ -272,15 +274,13 @@ TEST_CASE("glTF: scale turns the motion's units into metres everywhere") {
     cm.scale = 0.01;
     const Glb one(format_gltf(fx.schedule, fx.drawings));
     const Glb small(format_gltf(fx.schedule, fx.drawings, cm));
-    const auto& a = one.json.find("nodes")->as_array();
-    const auto& b = small.json.find("nodes")->as_array();
+    const auto& a = one.json.at("nodes");
+    const auto& b = small.json.at("nodes");
     REQUIRE(a.size() == b.size());
     for (std::size_t n = 0; n < a.size(); ++n) {
-        const Json* ta = a[n].find("translation");
-        if (ta == nullptr) continue;
+        if (!a[n].contains("translation")) continue;
         for (std::size_t k = 0; k < 3; ++k)
-            CHECK(b[n].find("translation")->as_array()[k].as_number() ==
-                  doctest::Approx(0.01 * ta->as_array()[k].as_number()));
+            CHECK(b[n].at("translation")[k].get<double>() == doctest::Approx(0.01 * a[n].at("translation")[k].get<double>()));
     }
 }
 

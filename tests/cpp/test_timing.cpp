@@ -130,7 +130,7 @@ TEST_CASE("schedule JSON round-trips and the reader names broken fields") {
     Schedule s = wrap({a, b}, lay_out({a, b}, 120, 24));
     s.source.path = "clip \"x\".bvh";
     s.cuts.push_back({0, s.num_out_frames(), Camera{}});
-    s.settings.set("koma", 3);
+    s.settings_json = "{\"koma\": 3}";
     s.validate();
     const std::string text = format_schedule(s);
     Schedule back = parse_schedule(text, "s.json");

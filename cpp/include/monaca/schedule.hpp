@@ -2,7 +2,6 @@
 // source pose is drawn at which output frame for how long, in which role, interval and cut.
 #pragma once
 
-#include "monaca/json.hpp"
 #include "monaca/types.hpp"
 #include "monaca/view.hpp"
 
@@ -92,7 +91,9 @@ struct Schedule {
     std::vector<IntervalSchedule> intervals;
     std::vector<Drawing> drawings;         // sorted by out_frame, tiling the output
     std::vector<Cut> cuts;
-    Json settings = Json::object();        // every setting actually used
+    // Every setting actually used: the JSON text of the file's "settings" object (kept as
+    // text: a file of another version may name other settings; settings.hpp reads it).
+    std::string settings_json = "{}";
     std::vector<std::string> notices;      // what the pipeline decided on its own (T-pose, caps)
 
     /// Output length in frames: the end of the last drawing.
@@ -111,13 +112,12 @@ struct Schedule {
     void validate() const;
 };
 
-/// The schedule file (spec §6): {"format": "monaca.schedule", "version": 1, …}.
-Json schedule_to_json(const Schedule& schedule);
-/// Reads and validates a schedule file's JSON. Throws ParseError naming `source_name`, the
-/// line and the field for a missing or mistyped field, and InputError for broken invariants.
-Schedule schedule_from_json(const Json& json, const std::string& source_name = "<string>");
-
+/// The schedule file's text (spec §6): {"format": "monaca.schedule", "version": 1, …}, two-space
+/// indented, frame lists on one line, doubles in their shortest exact form.
 std::string format_schedule(const Schedule& schedule);
+/// Reads and validates a schedule file's text. Throws ParseError naming `source_name`, the
+/// line and the field for malformed JSON or a missing or mistyped field, and for broken
+/// invariants (Schedule::validate).
 Schedule parse_schedule(const std::string& text, const std::string& source_name = "<string>");
 void write_schedule(const Schedule& schedule, const std::string& path);  // atomic
 Schedule read_schedule(const std::string& path);

@@ -10,7 +10,6 @@
 #include "monaca/defects.hpp"
 #include "monaca/extremes.hpp"
 #include "monaca/fast_motion.hpp"
-#include "monaca/json.hpp"
 #include "monaca/keyposes.hpp"
 #include "monaca/partition.hpp"
 #include "monaca/pose_edit.hpp"
@@ -21,6 +20,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace monaca {
@@ -101,11 +101,15 @@ struct Settings {
     void validate() const;
 };
 
+/// A scalar setting's value: a flag, a whole number, a number, or a choice's name. (Give a
+/// name as std::string: a string literal would convert to bool.)
+using SettingValue = std::variant<bool, int, double, std::string>;
+
 /// What the table knows about one setting.
 struct SettingInfo {
     std::string name;                  ///< "timing.koma"
     std::string type;                  ///< "float", "int", "bool", "choice"
-    Json default_value;
+    SettingValue default_value;
     double min = 0.0, max = 0.0;       ///< for float/int
     std::vector<std::string> choices;  ///< for choice
     std::string help;
@@ -114,15 +118,19 @@ struct SettingInfo {
 /// Every scalar setting (lists, maps and the camera are described in the docs), in order.
 const std::vector<SettingInfo>& setting_infos();
 
-/// Sets one scalar setting by name from a JSON value (number, bool or string). Throws
-/// SettingsError naming it for an unknown name, a wrong type or a value out of range.
-void set_setting(Settings& settings, const std::string& name, const Json& value);
+/// Sets one scalar setting by name (a float setting takes an int too, an int setting a whole
+/// double). Throws SettingsError naming it for an unknown name, a wrong type or a value out
+/// of range.
+void set_setting(Settings& settings, const std::string& name, const SettingValue& value);
 /// The value of one scalar setting.
-Json get_setting(const Settings& settings, const std::string& name);
+SettingValue get_setting(const Settings& settings, const std::string& name);
 
-/// Nested JSON of every setting ({"timing": {"koma": 3, …}, "roles": {…}, "intervals": […]}).
-Json settings_to_json(const Settings& settings);
-/// The inverse; unknown names are errors (a typo must not be ignored silently).
-Settings settings_from_json(const Json& json);
+/// The JSON text of every setting ({"timing": {"koma": 3, …}, "roles": {…}, "intervals": […]}),
+/// as the schedule file's "settings" holds it.
+std::string format_settings(const Settings& settings);
+/// The inverse, validated: unknown names are errors (a typo must not be ignored silently).
+/// Throws ParseError naming `source_name` and the line for malformed JSON and SettingsError
+/// naming the setting for a wrong type or a value out of range.
+Settings parse_settings(const std::string& text, const std::string& source_name = "settings");
 
 }  // namespace monaca

@@ -1,0 +1,116 @@
+// The settings table and the settings JSON (monaca/settings.hpp): every scalar setting
+// round-trips through the text at a value other than its default, and bad input is an error
+// naming the setting, its range, or the line of the text.
+#include "monaca/error.hpp"
+#include "monaca/settings.hpp"
+
+#include <doctest/doctest.h>
+
+#include <set>
+#include <string>
+
+using namespace monaca;
+
+namespace {
+
+// A value of `info` other than its default, inside its range.
+SettingValue other_value(const SettingInfo& info) {
+    if (info.type == "bool") return !std::get<bool>(info.default_value);
+    if (info.type == "choice") {
+        for (const std::string& c : info.choices)
+            if (c != std::get<std::string>(info.default_value)) return c;
+        FAIL("a choice with one choice: " << info.name);
+        return info.default_value;
+    }
+    if (info.type == "int") {
+        const int d = std::get<int>(info.default_value);
+        return d < static_cast<int>(info.max) ? d + 1 : d - 1;
+    }
+    const double d = std::get<double>(info.default_value);
+    // Not a round number, so that the text's shortest form is exercised.
+    const double x = d + (info.max - d) / 3.0;
+    return x != d ? x : d - (d - info.min) / 3.0;
+}
+
+}  // namespace
+
+TEST_CASE("every setting: its default is in range, and JSON carries any other value exactly") {
+    const Settings defaults;
+    std::set<std::string> names;
+    for (const SettingInfo& info : setting_infos()) {
+        CAPTURE(info.name);
+        CHECK(names.insert(info.name).second);  // one entry per name
+        CHECK(get_setting(defaults, info.name) == info.default_value);
+        if (info.type == "float" || info.type == "int") {
+            const double d = info.type == "int" ? std::get<int>(info.default_value) : std::get<double>(info.default_value);
+            CHECK(info.min <= d);
+            CHECK(d <= info.max);
+        }
+        Settings s;
+        const SettingValue v = other_value(info);
+        set_setting(s, info.name, v);
+        REQUIRE(get_setting(s, info.name) == v);
+        const std::string text = format_settings(s);
+        const Settings back = parse_settings(text, "s.json");
+        CHECK(get_setting(back, info.name) == v);  // bit for bit: == on the double
+        CHECK(format_settings(back) == text);
+        for (const SettingInfo& other : setting_infos())
+            if (other.name != info.name) CHECK(get_setting(back, other.name) == other.default_value);
+    }
+    CHECK(names.size() == setting_infos().size());
+}
+
+TEST_CASE("settings JSON: lists, maps, the camera and per-interval overrides round-trip") {
+    Settings s;
+    s.fixed_keyposes = {10, 200};
+    s.roles = {{"head", "Head"}};
+    Camera c;
+    c.position = {0.1, 1.5, 4.0};
+    s.camera = c;
+    s.contact_spans = std::array<std::vector<FrameRange>, 2>{std::vector<FrameRange>{{0, 10}}, std::vector<FrameRange>{}};
+    IntervalOverride o;
+    o.interval = 2;
+    o.koma = 2;
+    o.omission = 0.3;
+    s.intervals = {o};
+    const std::string text = format_settings(s);
+    const Settings back = parse_settings(text);
+    CHECK(back.fixed_keyposes == s.fixed_keyposes);
+    CHECK(back.roles == s.roles);
+    REQUIRE(back.camera);
+    CHECK(back.camera->position == c.position);
+    REQUIRE(back.contact_spans);
+    CHECK((*back.contact_spans)[0] == (*s.contact_spans)[0]);
+    REQUIRE(back.intervals.size() == 1);
+    CHECK(back.intervals[0].omission == 0.3);
+    CHECK(format_settings(back) == text);
+}
+
+TEST_CASE("settings: a wrong name, type or value names the setting and its range; bad text its line") {
+    Settings s;
+    CHECK_THROWS_WITH_AS(set_setting(s, "timing.koma", 7), doctest::Contains("timing.koma: value 7 is outside the allowed range [1, 4]"),
+                         SettingsError);
+    CHECK_THROWS_WITH_AS(set_setting(s, "timing.koma", 2.5), doctest::Contains("expected a whole number in [1, 4]"), SettingsError);
+    CHECK_THROWS_WITH_AS(set_setting(s, "timing.koma", std::string("3")), doctest::Contains("timing.koma"), SettingsError);
+    CHECK_THROWS_WITH_AS(set_setting(s, "timing.komma", 3), doctest::Contains("unknown setting"), SettingsError);
+    set_setting(s, "timing.fps_out", 30);  // a float setting takes a whole number
+    CHECK(s.timing.fps_out == 30.0);
+    set_setting(s, "timing.koma", 2.0);    // and an int setting a whole double
+    CHECK(s.timing.koma == 2);
+    CHECK_THROWS_WITH_AS(parse_settings("{\"timing\": {\"koma\": 9}}"), doctest::Contains("timing.koma"), SettingsError);
+    CHECK_THROWS_WITH_AS(parse_settings("{\"timing\": {\"koma\": [3]}}"), doctest::Contains("timing.koma: expected a whole number in [1, 4]"),
+                         SettingsError);
+    CHECK_THROWS_WITH_AS(parse_settings("{\"timing\": {\"kome\": 3}}"), doctest::Contains("timing.kome"), SettingsError);
+    try {
+        parse_settings("{\n  \"timing\": {\n    \"koma\": 3,\n  }\n}", "mine.json");
+        FAIL("expected ParseError");
+    } catch (const ParseError& e) {
+        CHECK(e.line() == 4);
+        CHECK(std::string(e.what()).find("mine.json:4: column 3:") == 0);
+    }
+    CHECK_THROWS_WITH_AS(parse_settings("{\"method\": \"ds\", \"method\": \"roberts\"}", "twice.json"),
+                         doctest::Contains("twice.json:1:"), ParseError);
+    CHECK_THROWS_WITH_AS(parse_settings("", "empty.json"), doctest::Contains("empty"), ParseError);
+    CHECK_THROWS_WITH_AS(parse_settings("{\"view\": {\"fov_deg\": 1e999}}", "big.json"), doctest::Contains("big.json:1: column 26: number overflow"), ParseError);
+    CHECK_THROWS_WITH_AS(parse_settings(std::string(300, '[') + std::string(300, ']'), "deep.json"), doctest::Contains("256"), ParseError);
+}
