@@ -893,3 +893,16 @@ def test_hand_made_rig(addon, bpy_module):
             mode, "rotation_euler")
         assert f'pose.bones["{name}"].{prop}' in paths
         assert arm.pose.bones[name].rotation_mode == mode
+
+
+def test_convert_names_what_the_package_does_not_take(addon_module):
+    """pipeline.convert drops nothing: a keyword the package's convert() does not name is an
+    error naming it, and a setting the core does not know is its SettingsError naming it."""
+    import monaca
+    from monaca_blender import pipeline
+
+    m = monaca.synthetic_clip(seconds=1.0)
+    with pytest.raises(pipeline.MonacaMissing, match="'face_directions'"):
+        pipeline.convert(monaca, m, {}, face_directions=[[0.0, 0.0, 1.0]])
+    with pytest.raises(monaca.SettingsError, match=r"timing\.komma"):
+        pipeline.convert(monaca, m, {"timing": {"komma": 2}})

@@ -231,23 +231,26 @@ def viewpoint(monaca, motion, settings_json: Mapping[str, Any], role_overrides: 
 def convert(monaca, motion, settings_json: Mapping[str, Any], source_path: str = "", **extra):
     """The whole conversion (``monaca.convert``): a result with ``.schedule`` (a
     ``monaca.schedule.Schedule``) and ``.motion`` (at ``timing.fps_out``, one frame per output
-    frame, the pose of the drawing shown). ``extra`` keywords are passed on only when the
-    package's ``convert`` accepts them (e.g. host face directions)."""
+    frame, the pose of the drawing shown). ``extra`` keywords (host data such as face
+    directions) go to the package's ``convert``; one it does not name is an error, not
+    dropped (a setting belongs in ``settings_json``, where the core names any it does not know)."""
     fn = getattr(monaca, "convert", None)
     if fn is None:
         raise MonacaMissing(
             f"the installed monaca {getattr(monaca, '__version__', '?')} has no convert(); "
             f"install a newer package")
     settings = to_core_settings(monaca, settings_json)
-    kwargs = {}
+    kwargs = {k: v for k, v in extra.items() if v is not None}
     try:  # only parameters convert() names: its **overrides are settings, not host data
         params = inspect.signature(fn).parameters
-        for k, v in extra.items():
-            p = params.get(k)
-            if v is not None and p is not None and p.kind is not p.VAR_KEYWORD:
-                kwargs[k] = v
-    except (TypeError, ValueError):  # a function without a signature
-        pass
+    except (TypeError, ValueError):  # a function without a signature: it names its own errors
+        params = None
+    if params is not None:
+        unknown = sorted(k for k in kwargs if k not in params or params[k].kind is params[k].VAR_KEYWORD)
+        if unknown:
+            raise MonacaMissing(
+                f"the installed monaca {getattr(monaca, '__version__', '?')}'s convert() takes no "
+                + ", ".join(repr(k) for k in unknown) + "; install the package this add-on was built with")
     return fn(motion, settings, source_path=source_path, **kwargs)
 
 
