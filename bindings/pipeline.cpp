@@ -19,6 +19,8 @@ py::dict info_dict(const SettingInfo& i) {
     d["max"] = i.max;
     d["choices"] = i.choices;
     d["help"] = i.help;
+    d["unit"] = i.unit;
+    d["section"] = i.section;
     return d;
 }
 

@@ -48,10 +48,10 @@ std::string range_text(double lo, double hi) {
 }
 
 template <class Acc>
-Field number(const char* name, Acc acc, double lo, double hi, const char* help) {
+Field number(const char* name, Acc acc, double lo, double hi, const char* unit, const char* section, const char* help) {
     Settings d;
     Field f;
-    f.info = {name, "float", SettingValue(acc(d)), lo, hi, {}, help};
+    f.info = {name, "float", SettingValue(acc(d)), lo, hi, {}, help, unit, section};
     f.get = [acc](const Settings& s) { return SettingValue(acc(const_cast<Settings&>(s))); };
     f.set = [acc, name, lo, hi](Settings& s, const SettingValue& v) {
         double buf = 0.0;
@@ -64,10 +64,10 @@ Field number(const char* name, Acc acc, double lo, double hi, const char* help) 
 }
 
 template <class Acc>
-Field integer(const char* name, Acc acc, int lo, int hi, const char* help) {
+Field integer(const char* name, Acc acc, int lo, int hi, const char* unit, const char* section, const char* help) {
     Settings d;
     Field f;
-    f.info = {name, "int", SettingValue(acc(d)), static_cast<double>(lo), static_cast<double>(hi), {}, help};
+    f.info = {name, "int", SettingValue(acc(d)), static_cast<double>(lo), static_cast<double>(hi), {}, help, unit, section};
     f.get = [acc](const Settings& s) { return SettingValue(acc(const_cast<Settings&>(s))); };
     f.set = [acc, name, lo, hi](Settings& s, const SettingValue& v) {
         double buf = 0.0;
@@ -80,10 +80,10 @@ Field integer(const char* name, Acc acc, int lo, int hi, const char* help) {
 }
 
 template <class Acc>
-Field boolean(const char* name, Acc acc, const char* help) {
+Field boolean(const char* name, Acc acc, const char* section, const char* help) {
     Settings d;
     Field f;
-    f.info = {name, "bool", SettingValue(static_cast<bool>(acc(d))), 0, 1, {}, help};
+    f.info = {name, "bool", SettingValue(static_cast<bool>(acc(d))), 0, 1, {}, help, "", section};
     f.get = [acc](const Settings& s) { return SettingValue(static_cast<bool>(acc(const_cast<Settings&>(s)))); };
     f.set = [acc, name](Settings& s, const SettingValue& v) {
         const bool* b = std::get_if<bool>(&v);
@@ -93,112 +93,56 @@ Field boolean(const char* name, Acc acc, const char* help) {
     return f;
 }
 
-template <class Acc, class ToS, class FromS>
-Field choice(const char* name, Acc acc, ToS to_s, FromS from_s, std::vector<std::string> choices, const char* help) {
+std::string either(const std::vector<std::string>& names) {
+    std::string out;
+    for (std::size_t i = 0; i < names.size(); ++i)
+        out += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+    return out;
+}
+
+// A choice among an enum's values; its names are the values' to_string.
+template <class Acc, class E>
+Field choice(const char* name, Acc acc, std::vector<E> values, const char* section, const char* help) {
     Settings d;
     Field f;
-    f.info = {name, "choice", SettingValue(std::string(to_s(acc(d)))), 0, 0, choices, help};
-    f.get = [acc, to_s](const Settings& s) { return SettingValue(std::string(to_s(acc(const_cast<Settings&>(s))))); };
-    f.set = [acc, from_s, name](Settings& s, const SettingValue& v) {
+    std::vector<std::string> names;
+    for (E e : values) names.emplace_back(to_string(e));
+    f.info = {name, "choice", SettingValue(std::string(to_string(acc(d)))), 0, 0, names, help, "", section};
+    f.get = [acc](const Settings& s) { return SettingValue(std::string(to_string(acc(const_cast<Settings&>(s))))); };
+    f.set = [acc, name, values, names](Settings& s, const SettingValue& v) {
         const std::string* n = std::get_if<std::string>(&v);
-        if (!n) throw SettingsError(name, "expected a name");
-        acc(s) = from_s(*n, name);
+        if (!n) throw SettingsError(name, "expected a name: " + either(names));
+        for (std::size_t i = 0; i < names.size(); ++i)
+            if (names[i] == *n) {
+                acc(s) = values[i];
+                return;
+            }
+        throw SettingsError(name, "unknown value '" + *n + "'; expected " + either(names));
     };
     return f;
 }
 
-#define ACC(expr) [](Settings& s) -> auto& { return s.expr; }
-
 const std::vector<Field>& fields() {
+#define ACC(expr) [](Settings& s) -> auto& { return s.expr; }
+#define MONACA_UNPAREN(...) __VA_ARGS__
+#define MONACA_FLOAT(name, Struct, in_settings, in_struct, lo, hi, unit, section, help) \
+    number(name, ACC(in_settings), lo, hi, unit, section, help),
+#define MONACA_INT(name, Struct, in_settings, in_struct, lo, hi, unit, section, help) \
+    integer(name, ACC(in_settings), lo, hi, unit, section, help),
+#define MONACA_BOOL(name, Struct, in_settings, in_struct, section, help) boolean(name, ACC(in_settings), section, help),
+#define MONACA_CHOICE(name, Struct, in_settings, in_struct, values, section, help) \
+    choice(name, ACC(in_settings), std::vector{MONACA_UNPAREN values}, section, help),
     static const std::vector<Field> table = {
-        number("analysis.fps", ACC(working_fps), 10, 1000,
-               "working frame rate of the analysis; clips are resampled to it (the paper: 120)"),
-        choice("method", ACC(method), [](Method m) { return to_string(m); },
-               [](const std::string& n, const char* p) { return method_from_string(n, p); },
-               {"monaca", "ds", "morishima", "roberts"}, "in-between method: MoNACA or a baseline of the paper's §7"),
-        integer("keyposes.count", ACC(keyposes.count), -1, 100000,
-                "automatic key poses besides the first and last frame; -1 = from the valley depths"),
-        number("keyposes.filter_sigma", ACC(keyposes.filter_sigma), 0, 2,
-               "filter strength: sigma of the zero-phase Gaussian low-pass of the speed, seconds"),
-        number("keyposes.window", ACC(keyposes.window), 0.01, 10, "valley-depth window +-W, seconds"),
-        number("keyposes.min_separation", ACC(keyposes.min_separation), 0, 10,
-               "minimum time between two key poses, seconds"),
-        number("keyposes.depth_threshold", ACC(keyposes.depth_threshold), 0, 1,
-               "default count: candidates at least this deep, relative to the filtered speed's robust range"),
-        boolean("keyposes.tpose_guard", ACC(keyposes.tpose.enabled),
-                "detect and exclude a synthetic T-pose first frame"),
-        number("keyposes.tpose_ratio", ACC(keyposes.tpose.ratio), 2, 1e6,
-               "T-pose guard: frame-1 speed spike relative to the clip's 95th percentile"),
-        boolean("keyposes.extremes", ACC(extremes.enabled),
-                "limb extremes (hand or foot farthest from the hips) and jump apexes join the key poses"),
-        number("keyposes.extreme_prominence", ACC(extremes.prominence), 0.01, 10,
-               "limb extreme: prominence of the hand's or foot's distance from the hips, character heights"),
-        number("keyposes.extreme_separation", ACC(extremes.separation), 0, 10,
-               "limb extremes of one limb at least this far apart, seconds"),
-        number("keyposes.apex_prominence", ACC(extremes.apex_prominence), 0.001, 10,
-               "jump apex: prominence of the hips' height with both feet off the ground, character heights"),
-        boolean("keyposes.contact_keys", ACC(extremes.contact_keys), "foot landings (contact starts) join the key poses"),
-        boolean("defects.spikes", ACC(defects.spikes), "detect glitch frames and repair them by interpolation"),
-        boolean("defects.seams", ACC(defects.seams),
-                "detect seams of spliced takes (a jump, a synthetic T-pose) and convert each take on its own"),
-        boolean("defects.frozen", ACC(defects.frozen), "detect frozen spans (a repeated pose) and hold one drawing over each"),
-        number("defects.jump_mads", ACC(defects.jump_mads), 1, 1e6,
-               "a jump: a joint's displacement this many robust deviations (1.4826 MAD) above its median"),
-        number("defects.jump_speed", ACC(defects.jump_speed), 0.1, 1e6,
-               "a jump: and faster than this, character heights per second"),
-        number("defects.spike_max_duration", ACC(defects.spike_max_duration), 0.005, 2,
-               "longest spike (a jump out and back), seconds"),
-        number("defects.frozen_min_duration", ACC(defects.frozen_min_duration), 0.01, 60, "shortest frozen span, seconds"),
-        number("defects.frozen_tolerance", ACC(defects.frozen_tolerance), 0, 0.01,
-               "frozen: no joint moves more than this per working frame, character heights"),
-        number("contacts.speed_threshold", ACC(contacts.speed_threshold), 0, 10,
-               "foot contact below this speed, character heights per second"),
-        number("contacts.height_tolerance", ACC(contacts.height_tolerance), 0, 1,
-               "foot contact within this height above the foot's low level, character heights"),
-        number("contacts.min_duration", ACC(contacts.min_duration), 0, 10, "shortest contact span kept, seconds"),
-        number("view.fov_deg", ACC(view.fov_deg), 1, 170, "camera angle of view across the shorter side, degrees"),
-        boolean("view.orthographic", ACC(view.orthographic), "orthographic instead of perspective projection"),
-        number("view.margin", ACC(view.margin), 0, 10, "framing margin around the character, character heights"),
-        boolean("cuts.enabled", ACC(cuts.enabled), "plan cuts across viewpoints (Algorithm 3); off = one camera"),
-        number("cuts.min_angle_deg", ACC(cuts.min_angle_deg), 0, 180, "adjacent cuts differ by at least this, degrees"),
-        number("cuts.min_duration", ACC(cuts.min_duration), 0, 3600, "shortest cut tau, seconds"),
-        choice("inbetweens.curve", ACC(inbetweens.curve), [](CurveType c) { return to_string(c); },
-               [](const std::string& n, const char* p) { return curve_type_from_string(n, p); },
-               {"natural_cubic", "catmull_rom", "linear"}, "trajectory curve through the chosen frames (paper §5.1)"),
-        choice("inbetweens.spacing", ACC(inbetweens.spacing), [](Spacing c) { return to_string(c); },
-               [](const std::string& n, const char* p) { return spacing_from_string(n, p); },
-               {"tsume", "even"}, "tsume-wari (tight near the keys) or kin-tou-wari (even)"),
-        integer("inbetweens.count", ACC(inbetweens.count), -1, 100000,
-                "in-betweens per key interval; -1 = automatic by the DTW threshold"),
-        number("inbetweens.dtw_threshold", ACC(inbetweens.dtw_threshold), 1e-6, 1,
-               "automatic count: add in-betweens until the DTW error is below this, character heights"),
-        number("inbetweens.max_adjacent_ratio", ACC(inbetweens.max_adjacent_ratio), 1, 1000,
-               "Eq. (2) 'not extreme': largest ratio of adjacent segment distances"),
-        boolean("fast.enabled", ACC(fast.enabled), "fast-motion techniques: omission, obake, tame/tsume (§5.3)"),
-        number("fast.threshold", ACC(fast.threshold), 0, 1,
-               "fast interval: peak speed at least this share of the clip's 99th-percentile speed"),
-        number("fast.min_speed", ACC(fast.min_speed), 0, 1000, "fast interval: peak speed at least this, heights per second"),
-        number("fast.omission", ACC(fast.omission), 0, 0.999, "Eq. (3): the omitted segment's share of the distance exceeds this"),
-        integer("fast.obake", ACC(fast.obake), 0, 4, "obake (ghost) drawings per omitted span"),
-        number("timing.fps_out", ACC(timing.fps_out), 1, 240, "output frame rate"),
-        integer("timing.koma", ACC(timing.koma), 1, 4, "frames per drawing (koma-uchi); 3 as in the paper"),
-        choice("timing.hold", ACC(timing.hold), [](HoldPlacement h) { return to_string(h); },
-               [](const std::string& n, const char* p) { return hold_placement_from_string(n, p); },
-               {"start", "end", "split", "source_time"}, "where spare slots of an interval go"),
-        integer("timing.obake_hold", ACC(timing.obake_hold), 0, 4, "frames an obake is shown; 0 = one koma"),
-        integer("timing.extreme_hold", ACC(timing.extreme_hold), 1, 8, "koma slots an extreme key is held at least"),
-        boolean("pose_edit.twist_omission", ACC(pose_edit.twist_omission), "remove minute torso twists (§5.4)"),
-        number("pose_edit.twist_threshold_deg", ACC(pose_edit.twist_threshold_deg), 0, 180,
-               "phi: twist changes below this are minute, degrees"),
-        number("pose_edit.max_deviation_deg", ACC(pose_edit.max_deviation_deg), 0, 180,
-               "largest twist change of an in-between from its own, degrees; 0 = phi, 180 = no bound"),
-        boolean("pose_edit.hand_pinning", ACC(pose_edit.hand_pinning), "IK: wrists back to their original positions"),
-        boolean("pose_edit.foot_pinning", ACC(pose_edit.foot_pinning), "IK: ankles back, feet in contact pinned"),
+#include "settings.def"
     };
+#undef MONACA_CHOICE
+#undef MONACA_BOOL
+#undef MONACA_INT
+#undef MONACA_FLOAT
+#undef MONACA_UNPAREN
+#undef ACC
     return table;
 }
-
-#undef ACC
 
 const Field& field(const std::string& name) {
     for (const Field& f : fields())

@@ -28,18 +28,25 @@ README.md).
 
 Install in Blender: Edit > Preferences > Get Extensions > Install from Disk…, or
 ``blender --command extension install-file -r user_default -e dist/monaca_blender-<version>.zip``.
+
+The add-on's settings properties come from the core's table: the staged add-on gets a
+``settings_generated.py`` written from ``setting_infos()`` of the first bundled wheel (read
+with a Python that can import it; with ``--no-wheel``, of this Python's ``monaca``), so
+the panel is laid out by the same table before the package is imported.
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import json
 import glob
 import os
 import re
 import shutil
 import subprocess
 import sys
+import tempfile
 import zipfile
 from pathlib import Path
 from typing import List, Optional, Sequence
@@ -204,11 +211,41 @@ def wheel_platforms(wheel: Path) -> List[str]:
     return sorted(set(out))
 
 
-def stage(wheels: Sequence[Path]) -> Path:
+_INFOS = "import json, monaca; print(json.dumps(monaca.setting_infos()))"
+
+
+def setting_infos_of(wheels: Sequence[Path], pythons: Sequence[str]) -> list:
+    """``monaca.setting_infos()`` of the first wheel, unpacked and imported by the first of
+    ``pythons`` that can (a wheel holds a compiled module for one Python); without wheels,
+    of the ``monaca`` this Python imports."""
+    if not wheels:
+        return json.loads(subprocess.run([sys.executable, "-c", _INFOS], check=True,
+                                         capture_output=True, text=True).stdout)
+    errors = []
+    with tempfile.TemporaryDirectory() as tmp:
+        with zipfile.ZipFile(wheels[0]) as zf:
+            zf.extractall(tmp)
+        env = dict(os.environ, PYTHONPATH=tmp)
+        for py in list(pythons) + [sys.executable]:
+            r = subprocess.run([py, "-I", "-c", f"import sys; sys.path.insert(0, {tmp!r}); " + _INFOS],
+                               capture_output=True, text=True, env=env)
+            if r.returncode == 0:
+                return json.loads(r.stdout)
+            errors.append(f"{py}: {r.stderr.strip().splitlines()[-1:] or r.returncode}")
+    raise SystemExit(f"build_extension: no Python could import {wheels[0].name} to read its settings "
+                     f"table ({'; '.join(map(str, errors))}); pass the Python it was built for with --python")
+
+
+def stage(wheels: Sequence[Path], infos: list) -> Path:
+    sys.path.insert(0, str(PACKAGE.parent))
+    from monaca_blender import settings_table  # noqa: PLC0415 (bpy-free)
+
     if STAGE.exists():
         shutil.rmtree(STAGE)
     dst = STAGE / "monaca_blender"
-    shutil.copytree(PACKAGE, dst, ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "wheels"))
+    shutil.copytree(PACKAGE, dst, ignore=shutil.ignore_patterns("__pycache__", "*.pyc", "wheels",
+                                                                "settings_generated.py"))
+    (dst / "settings_generated.py").write_text(settings_table.module_text(infos))
     manifest = (dst / "blender_manifest.toml").read_text()
     if wheels:
         (dst / "wheels").mkdir()
@@ -285,7 +322,7 @@ def main(argv=None) -> int:
     elif not args.no_wheel:
         wheels = build_wheels(args.python or [sys.executable], not args.no_manylinux)
     wheels = for_blender42(wheels, args.python or [sys.executable])
-    src = stage(wheels)
+    src = stage(wheels, setting_infos_of(wheels, args.python or [sys.executable]))
     out = pack(src, args.output_dir / f"monaca_blender-{version}.zip", sys.executable)
     with zipfile.ZipFile(out) as zf:
         names = zf.namelist()

@@ -139,11 +139,16 @@ def _describe(info: dict) -> str:
     default = info["default"]
     if info["type"] == "bool":
         default = "on" if default else "off"
-    text = f"{info['help']} [default: {default}"
+    elif info["type"] == "float":
+        default = f"{default:g}"
+    unit = f" {info['unit']}" if info.get("unit") else ""
+    text = f"{info['help']} [default: {default}{unit}"
     if info["type"] in ("float", "int"):
         lo, hi = info["min"], info["max"]
         fmt = (lambda v: str(int(v))) if info["type"] == "int" else (lambda v: f"{v:g}")
         text += f"; range {fmt(lo)}..{fmt(hi)}"
+    if info.get("section"):
+        text += f"; {info['section']}"
     return text + "]"
 
 

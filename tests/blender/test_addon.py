@@ -150,6 +150,11 @@ def test_settings_properties_follow_the_core_table(addon, bpy_module):
     bpy = bpy_module
     from monaca_blender import properties
 
+    import monaca
+
+    # Generated from the installed package's own table: every setting of it, none else.
+    assert properties.TABLE_ORIGIN == "core"
+    assert [i.name for i in properties.TABLE] == [i["name"] for i in monaca.setting_infos()]
     rna = bpy.types.Scene.bl_rna.properties["monaca"].fixed_type
     for info in properties.TABLE:
         p = rna.properties[info.prop]

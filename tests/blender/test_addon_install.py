@@ -102,6 +102,9 @@ def test_extension_zip_installs_and_converts(tmp_path, bpy_module, mocap_dir):
     with zipfile.ZipFile(zip_path) as zf:
         wheels = [n for n in zf.namelist() if n.endswith(".whl")]
         manifest = zf.read(next(n for n in zf.namelist() if n.endswith("blender_manifest.toml"))).decode()
+        generated = zf.read(next(n for n in zf.namelist() if n.endswith("settings_generated.py"))).decode()
+    # The panel's table, written from the bundled package's own: every setting, none by hand.
+    assert all(f"'{i['name']}'" in generated for i in monaca.setting_infos())
     if os.environ.get("MONACA_TEST_ZIP"):  # the zip scripts/test.sh builds: both Pythons
         tags = sorted(w.rsplit("/", 1)[-1].split("-")[-3] for w in wheels)
         assert tags == ["cp311", "cp313"], wheels

@@ -1,13 +1,17 @@
 // The settings table and the settings JSON (monaca/settings.hpp): every scalar setting
 // round-trips through the text at a value other than its default, and bad input is an error
-// naming the setting, its range, or the line of the text.
+// naming the setting, its range, or the line of the text. The rows of cpp/src/settings.def
+// are read here too, to hold each stage's own validate() to the row's range.
 #include "monaca/error.hpp"
 #include "monaca/settings.hpp"
 
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <set>
 #include <string>
+#include <type_traits>
+#include <utility>
 
 using namespace monaca;
 
@@ -113,4 +117,54 @@ TEST_CASE("settings: a wrong name, type or value names the setting and its range
     CHECK_THROWS_WITH_AS(parse_settings("", "empty.json"), doctest::Contains("empty"), ParseError);
     CHECK_THROWS_WITH_AS(parse_settings("{\"view\": {\"fov_deg\": 1e999}}", "big.json"), doctest::Contains("big.json:1: column 26: number overflow"), ParseError);
     CHECK_THROWS_WITH_AS(parse_settings(std::string(300, '[') + std::string(300, ']'), "deep.json"), doctest::Contains("256"), ParseError);
+}
+
+namespace {
+
+// Struct has a validate() of its own (a stage's settings); TimingSettings and Settings rows
+// are checked by Settings::validate alone.
+template <class T, class = void>
+struct has_validate : std::false_type {};
+template <class T>
+struct has_validate<T, std::void_t<decltype(std::declval<const T&>().validate())>> : std::true_type {};
+
+// The row's range is what the stage's own validate() accepts: its ends pass, the values just
+// outside them fail naming the row (a stage called alone and convert() agree with --help).
+template <class Struct, class V, class Set>
+void check_stage_range(const char* name, V lo, V hi, Set set) {
+    CAPTURE(name);
+    if constexpr (has_validate<Struct>::value) {
+        const auto probe = [&](V v) {
+            Struct x{};
+            set(x, v);
+            x.validate();
+        };
+        CHECK_NOTHROW(probe(lo));
+        CHECK_NOTHROW(probe(hi));
+        V below = lo, above = hi;
+        if constexpr (std::is_integral_v<V>) --below, ++above;
+        else below = std::nextafter(lo, -1e300), above = std::nextafter(hi, 1e300);
+        CHECK_THROWS_WITH_AS(probe(below), doctest::Contains(name), SettingsError);
+        CHECK_THROWS_WITH_AS(probe(above), doctest::Contains(name), SettingsError);
+    }
+}
+
+}  // namespace
+
+TEST_CASE("every row of the table: the stage's own validate() accepts exactly the row's range") {
+    int rows = 0;
+#define MONACA_FLOAT(name, Struct, in_settings, in_struct, lo, hi, unit, section, help) \
+    ++rows;                                                                              \
+    check_stage_range<Struct, double>(name, lo, hi, [](Struct& x, double v) { x.in_struct = v; });
+#define MONACA_INT(name, Struct, in_settings, in_struct, lo, hi, unit, section, help) \
+    ++rows;                                                                            \
+    check_stage_range<Struct, int>(name, lo, hi, [](Struct& x, int v) { x.in_struct = v; });
+#define MONACA_BOOL(name, Struct, in_settings, in_struct, section, help) ++rows;
+#define MONACA_CHOICE(name, Struct, in_settings, in_struct, values, section, help) ++rows;
+#include "../../cpp/src/settings.def"
+#undef MONACA_FLOAT
+#undef MONACA_INT
+#undef MONACA_BOOL
+#undef MONACA_CHOICE
+    CHECK(rows == static_cast<int>(setting_infos().size()));
 }

@@ -353,11 +353,14 @@ def test_keys_buffers_and_paths():
 
 
 def test_settings_table():
-    names = [s.name for s in st.FALLBACK]
+    monaca = pytest.importorskip("monaca")
+    table, origin = st.core_table(monaca)
+    assert origin == "core" and table
+    names = [s.name for s in table]
     assert len(names) == len(set(names))
-    props = [s.prop for s in st.FALLBACK]
+    props = [s.prop for s in table]
     assert len(props) == len(set(props))
-    for s in st.FALLBACK:
+    for s in table:
         if s.type in ("float", "int"):
             assert s.min <= s.default <= s.max, s.name
         if s.type == "choice":
@@ -371,18 +374,18 @@ def test_settings_table():
     assert all(dotted in known for _, dotted in st.OVERRIDE_FIELDS)
 
 
-def test_settings_table_matches_core_when_exposed():
-    """When the package exposes its settings table, the fallback is the same table."""
+def test_generated_settings_module_is_the_core_table():
+    """build_extension.py's settings_generated.py holds the core's table as it is; the
+    checkout has none (the add-on reads the installed package's)."""
     monaca = pytest.importorskip("monaca")
-    table, origin = st.core_table(monaca)
-    if origin != "core":
-        pytest.skip("this monaca does not expose setting_infos() yet")
-    core = st.by_name(table)
-    for s in st.FALLBACK:
-        assert s.name in core, s.name
-        c = core[s.name]
-        assert (c.type, c.min, c.max, tuple(c.choices)) == (s.type, s.min, s.max, tuple(s.choices)), s.name
-        assert c.default == pytest.approx(s.default) if s.type in ("float", "int") else c.default == s.default
+    text = st.module_text(monaca.setting_infos())
+    assert "from .settings_table import SettingInfo" in text
+    ns = {"SettingInfo": st.SettingInfo}
+    exec(compile(text.replace("from .settings_table import SettingInfo", ""), "settings_generated.py", "exec"), ns)
+    table, _ = st.core_table(monaca)
+    assert ns["TABLE"] == table
+    assert st.generated_table() == ()
+    assert st.core_table(None) == ((), "none")
 
 
 @pytest.mark.parametrize("mode", mp.ROTATION_MODES)

@@ -1,8 +1,10 @@
 // Every setting of a conversion in one validated aggregate (spec §3, issue 10: "settings
-// validation in one place"). Each setting has a dotted name ("timing.koma"), a default, an
-// allowed range and a one-line help; the table of them (setting_infos) is what the command
-// line, the Blender add-on and the schedule file's "settings" use, so a name and its range
-// read the same everywhere.
+// validation in one place"). Each scalar setting is declared once, as a row of
+// cpp/src/settings.def (issue 19): a dotted name ("timing.koma"), the allowed range, a
+// unit, a paper section and a one-line help; its default is the stage struct's initializer.
+// The table of them (setting_infos) is what the command line, the Python Settings, the
+// Blender add-on and the schedule file's "settings" are built from, so a name, its default
+// and its range read the same everywhere.
 #pragma once
 
 #include "monaca/contacts.hpp"
@@ -105,17 +107,20 @@ struct Settings {
 /// name as std::string: a string literal would convert to bool.)
 using SettingValue = std::variant<bool, int, double, std::string>;
 
-/// What the table knows about one setting.
+/// What the table knows about one setting (one row of cpp/src/settings.def).
 struct SettingInfo {
     std::string name;                  ///< "timing.koma"
     std::string type;                  ///< "float", "int", "bool", "choice"
-    SettingValue default_value;
+    SettingValue default_value;        ///< the struct member's initializer
     double min = 0.0, max = 0.0;       ///< for float/int
     std::vector<std::string> choices;  ///< for choice
     std::string help;
+    std::string unit;                  ///< "s", "H" (character heights), "deg", "fps"…; "" for none
+    std::string section;               ///< where the paper or the spec describes it ("paper §5.3")
 };
 
-/// Every scalar setting (lists, maps and the camera are described in the docs), in order.
+/// Every scalar setting of every stage (lists, maps and the camera are described in the
+/// docs), in order: one row each of cpp/src/settings.def.
 const std::vector<SettingInfo>& setting_infos();
 
 /// Sets one scalar setting by name (a float setting takes an int too, an int setting a whole

@@ -71,9 +71,10 @@ CHOICE_LABELS = {
     "roberts": "Roberts 2018",
 }
 
-#: The table the properties were generated from at register time, and its origin.
-TABLE: tuple = st.FALLBACK
-TABLE_ORIGIN = "fallback"
+#: The table the properties were generated from at register time, and its origin
+#: (settings_table.core_table: "core", "generated" or "none").
+TABLE: tuple = ()
+TABLE_ORIGIN = "none"
 
 
 def label(dotted: str) -> str:
@@ -83,7 +84,8 @@ def label(dotted: str) -> str:
 def make_property(info: st.SettingInfo, name: str = ""):
     """A bpy property for one setting of the core's table."""
     name = name or label(info.name)
-    desc = f"{info.help} ({info.name})"
+    unit = f", {info.unit}" if info.unit else ""
+    desc = f"{info.help} ({info.name}{unit}; {info.section})" if info.section else f"{info.help} ({info.name}{unit})"
     if info.type == "float":
         return FloatProperty(name=name, description=desc, default=float(info.default),
                              min=info.min, max=info.max, precision=3)
