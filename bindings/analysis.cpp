@@ -59,14 +59,8 @@ KeyposeSettings keypose_settings(const py::dict& in) {
     py::dict d = copy_of(in);
     KeyposeSettings s;
     const std::string p = "keyposes.";
-    take(d, "filter_sigma", s.filter_sigma, p);
-    take(d, "window", s.window, p);
-    take(d, "min_separation", s.min_separation, p);
-    take(d, "count", s.count, p);
-    take(d, "depth_threshold", s.depth_threshold, p);
-    std::string edge = to_string(s.filter_edge);
-    take(d, "filter_edge", edge, p);
-    s.filter_edge = edge_from_string(edge, "keyposes.filter_edge");
+    monaca_py::fill_from_dict(d, s, p);
+    // The T-pose guard's two rows are flat in the dict, as in the table.
     take(d, "tpose_guard", s.tpose.enabled, p);
     take(d, "tpose_ratio", s.tpose.ratio, p);
     reject_rest(d, p);
@@ -74,42 +68,15 @@ KeyposeSettings keypose_settings(const py::dict& in) {
 }
 
 py::dict keypose_dict(const KeyposeSettings& s) {
-    py::dict d;
-    d["filter_sigma"] = s.filter_sigma;
-    d["window"] = s.window;
-    d["min_separation"] = s.min_separation;
-    d["count"] = s.count;
-    d["depth_threshold"] = s.depth_threshold;
-    d["filter_edge"] = std::string(to_string(s.filter_edge));
+    py::dict d = monaca_py::struct_dict(s);
     d["tpose_guard"] = s.tpose.enabled;
     d["tpose_ratio"] = s.tpose.ratio;
     return d;
 }
 
-ContactSettings contact_settings(const py::dict& in) {
-    py::dict d = copy_of(in);
-    ContactSettings s;
-    const std::string p = "contacts.";
-    take(d, "speed_threshold", s.speed_threshold, p);
-    take(d, "height_tolerance", s.height_tolerance, p);
-    take(d, "low_percentile", s.low_percentile, p);
-    take(d, "filter_sigma", s.filter_sigma, p);
-    take(d, "max_gap", s.max_gap, p);
-    take(d, "min_duration", s.min_duration, p);
-    reject_rest(d, p);
-    return s;
-}
+ContactSettings contact_settings(const py::dict& in) { return monaca_py::struct_from_dict<ContactSettings>(in, "contacts."); }
 
-py::dict contact_dict(const ContactSettings& s) {
-    py::dict d;
-    d["speed_threshold"] = s.speed_threshold;
-    d["height_tolerance"] = s.height_tolerance;
-    d["low_percentile"] = s.low_percentile;
-    d["filter_sigma"] = s.filter_sigma;
-    d["max_gap"] = s.max_gap;
-    d["min_duration"] = s.min_duration;
-    return d;
-}
+py::dict contact_dict(const ContactSettings& s) { return monaca_py::struct_dict(s); }
 
 py::dict tpose_dict(const TposeCheck& c) {
     py::dict d;

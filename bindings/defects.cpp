@@ -62,59 +62,15 @@ using monaca_py::copy_of;
 using monaca_py::reject_rest;
 using monaca_py::take;
 
-DefectSettings defect_settings(const py::dict& in) {
-    py::dict d = copy_of(in);
-    DefectSettings s;
-    const std::string p = "defects.";
-    take(d, "spikes", s.spikes, p);
-    take(d, "seams", s.seams, p);
-    take(d, "frozen", s.frozen, p);
-    take(d, "jump_mads", s.jump_mads, p);
-    take(d, "jump_speed", s.jump_speed, p);
-    take(d, "spike_max_duration", s.spike_max_duration, p);
-    take(d, "frozen_min_duration", s.frozen_min_duration, p);
-    take(d, "frozen_tolerance", s.frozen_tolerance, p);
-    reject_rest(d, p);
-    return s;
-}
+DefectSettings defect_settings(const py::dict& in) { return monaca_py::struct_from_dict<DefectSettings>(in, "defects."); }
 
-py::dict defect_defaults() {
-    const DefectSettings s;
-    py::dict d;
-    d["spikes"] = s.spikes;
-    d["seams"] = s.seams;
-    d["frozen"] = s.frozen;
-    d["jump_mads"] = s.jump_mads;
-    d["jump_speed"] = s.jump_speed;
-    d["spike_max_duration"] = s.spike_max_duration;
-    d["frozen_min_duration"] = s.frozen_min_duration;
-    d["frozen_tolerance"] = s.frozen_tolerance;
-    return d;
-}
+py::dict defect_defaults() { return monaca_py::struct_dict(DefectSettings{}); }
 
 ExtremeSettings extreme_settings(const py::dict& in) {
-    py::dict d = copy_of(in);
-    ExtremeSettings s;
-    const std::string p = "extremes.";
-    take(d, "enabled", s.enabled, p);
-    take(d, "prominence", s.prominence, p);
-    take(d, "separation", s.separation, p);
-    take(d, "apex_prominence", s.apex_prominence, p);
-    take(d, "contact_keys", s.contact_keys, p);
-    reject_rest(d, p);
-    return s;
+    return monaca_py::struct_from_dict<ExtremeSettings>(in, "extremes.");
 }
 
-py::dict extreme_defaults() {
-    const ExtremeSettings s;
-    py::dict d;
-    d["enabled"] = s.enabled;
-    d["prominence"] = s.prominence;
-    d["separation"] = s.separation;
-    d["apex_prominence"] = s.apex_prominence;
-    d["contact_keys"] = s.contact_keys;
-    return d;
-}
+py::dict extreme_defaults() { return monaca_py::struct_dict(ExtremeSettings{}); }
 
 py::list extreme_list(const std::vector<Extreme>& v) {
     py::list out;

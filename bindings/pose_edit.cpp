@@ -32,27 +32,10 @@ void take_optional(py::dict& d, const char* key, std::optional<T>& field, const 
 }
 
 PoseEditSettings settings_from(const py::dict& in) {
-    py::dict d = copy_of(in);
-    PoseEditSettings s;
-    const std::string p = "pose_edit.";
-    take(d, "twist_threshold_deg", s.twist_threshold_deg, p);
-    take(d, "max_deviation_deg", s.max_deviation_deg, p);
-    take(d, "twist_omission", s.twist_omission, p);
-    take(d, "hand_pinning", s.hand_pinning, p);
-    take(d, "foot_pinning", s.foot_pinning, p);
-    reject_rest(d, p, "pose_edit");
-    return s;
+    return monaca_py::struct_from_dict<PoseEditSettings>(in, "pose_edit.", "pose_edit");
 }
 
-py::dict settings_dict(const PoseEditSettings& s) {
-    py::dict d;
-    d["twist_threshold_deg"] = s.twist_threshold_deg;
-    d["max_deviation_deg"] = s.max_deviation_deg;
-    d["twist_omission"] = s.twist_omission;
-    d["hand_pinning"] = s.hand_pinning;
-    d["foot_pinning"] = s.foot_pinning;
-    return d;
-}
+py::dict settings_dict(const PoseEditSettings& s) { return monaca_py::struct_dict(s); }
 
 PoseEditOverride override_from(const py::dict& in, std::size_t k) {
     py::dict d = copy_of(in);
