@@ -151,13 +151,18 @@ def _describe(info: Mapping[str, Any]) -> str:
     default = info["default"]
     if info["type"] == "bool":
         default = "on" if default else "off"
-    text = f"{info['help']} [default: {default}"
+    elif info["type"] == "float":
+        default = f"{default:g}"
+    unit = f" {info['unit']}" if info.get("unit") else ""
+    text = f"{info['help']} [default: {default}{unit}"
     if info["type"] in ("float", "int"):
         lo, hi = info["min"], info["max"]
         def fmt(v: float) -> str:
             return str(int(v)) if info["type"] == "int" else f"{v:g}"
 
         text += f"; range {fmt(lo)}..{fmt(hi)}"
+    if info.get("section"):
+        text += f"; {info['section']}"
     return text + "]"
 
 

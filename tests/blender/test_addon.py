@@ -150,6 +150,11 @@ def test_settings_properties_follow_the_core_table(addon, bpy_module):
     bpy = bpy_module
     from monaca_blender import properties
 
+    import monaca
+
+    # Generated from the installed package's own table: every setting of it, none else.
+    assert properties.TABLE_ORIGIN == "core"
+    assert [i.name for i in properties.TABLE] == [i["name"] for i in monaca.setting_infos()]
     rna = bpy.types.Scene.bl_rna.properties["monaca"].fixed_type
     for info in properties.TABLE:
         p = rna.properties[info.prop]
@@ -893,3 +898,16 @@ def test_hand_made_rig(addon, bpy_module):
             mode, "rotation_euler")
         assert f'pose.bones["{name}"].{prop}' in paths
         assert arm.pose.bones[name].rotation_mode == mode
+
+
+def test_convert_names_what_the_package_does_not_take(addon_module):
+    """pipeline.convert drops nothing: a keyword the package's convert() does not name is an
+    error naming it, and a setting the core does not know is its SettingsError naming it."""
+    import monaca
+    from monaca_blender import pipeline
+
+    m = monaca.synthetic_clip(seconds=1.0)
+    with pytest.raises(pipeline.MonacaMissing, match="'face_directions'"):
+        pipeline.convert(monaca, m, {}, face_directions=[[0.0, 0.0, 1.0]])
+    with pytest.raises(monaca.SettingsError, match=r"timing\.komma"):
+        pipeline.convert(monaca, m, {"timing": {"komma": 2}})

@@ -1,8 +1,10 @@
 // Every setting of a conversion in one validated aggregate (spec §3, issue 10: "settings
-// validation in one place"). Each setting has a dotted name ("timing.koma"), a default, an
-// allowed range and a one-line help; the table of them (setting_infos) is what the command
-// line, the Blender add-on and the schedule file's "settings" use, so a name and its range
-// read the same everywhere.
+// validation in one place"). Each scalar setting is declared once, as a row of
+// cpp/src/settings.def (issue 19): a dotted name ("timing.koma"), the allowed range, a
+// unit, a paper section and a one-line help; its default is the stage struct's initializer.
+// The table of them (setting_infos) is what the command line, the Python Settings, the
+// Blender add-on and the schedule file's "settings" are built from, so a name, its default
+// and its range read the same everywhere.
 #pragma once
 
 #include "monaca/contacts.hpp"
@@ -10,7 +12,6 @@
 #include "monaca/defects.hpp"
 #include "monaca/extremes.hpp"
 #include "monaca/fast_motion.hpp"
-#include "monaca/json.hpp"
 #include "monaca/keyposes.hpp"
 #include "monaca/partition.hpp"
 #include "monaca/pose_edit.hpp"
@@ -21,6 +22,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 namespace monaca {
@@ -101,28 +103,39 @@ struct Settings {
     void validate() const;
 };
 
-/// What the table knows about one setting.
+/// A scalar setting's value: a flag, a whole number, a number, or a choice's name. (Give a
+/// name as std::string: a string literal would convert to bool.)
+using SettingValue = std::variant<bool, int, double, std::string>;
+
+/// What the table knows about one setting (one row of cpp/src/settings.def).
 struct SettingInfo {
     std::string name;                  ///< "timing.koma"
     std::string type;                  ///< "float", "int", "bool", "choice"
-    Json default_value;
+    SettingValue default_value;        ///< the struct member's initializer
     double min = 0.0, max = 0.0;       ///< for float/int
     std::vector<std::string> choices;  ///< for choice
     std::string help;
+    std::string unit;                  ///< "s", "H" (character heights), "deg", "fps"…; "" for none
+    std::string section;               ///< where the paper or the spec describes it ("paper §5.3")
 };
 
-/// Every scalar setting (lists, maps and the camera are described in the docs), in order.
+/// Every scalar setting of every stage (lists, maps and the camera are described in the
+/// docs), in order: one row each of cpp/src/settings.def.
 const std::vector<SettingInfo>& setting_infos();
 
-/// Sets one scalar setting by name from a JSON value (number, bool or string). Throws
-/// SettingsError naming it for an unknown name, a wrong type or a value out of range.
-void set_setting(Settings& settings, const std::string& name, const Json& value);
+/// Sets one scalar setting by name (a float setting takes an int too, an int setting a whole
+/// double). Throws SettingsError naming it for an unknown name, a wrong type or a value out
+/// of range.
+void set_setting(Settings& settings, const std::string& name, const SettingValue& value);
 /// The value of one scalar setting.
-Json get_setting(const Settings& settings, const std::string& name);
+SettingValue get_setting(const Settings& settings, const std::string& name);
 
-/// Nested JSON of every setting ({"timing": {"koma": 3, …}, "roles": {…}, "intervals": […]}).
-Json settings_to_json(const Settings& settings);
-/// The inverse; unknown names are errors (a typo must not be ignored silently).
-Settings settings_from_json(const Json& json);
+/// The JSON text of every setting ({"timing": {"koma": 3, …}, "roles": {…}, "intervals": […]}),
+/// as the schedule file's "settings" holds it.
+std::string format_settings(const Settings& settings);
+/// The inverse, validated: unknown names are errors (a typo must not be ignored silently).
+/// Throws ParseError naming `source_name` and the line for malformed JSON and SettingsError
+/// naming the setting for a wrong type or a value out of range.
+Settings parse_settings(const std::string& text, const std::string& source_name = "settings");
 
 }  // namespace monaca
