@@ -66,36 +66,34 @@ TEST_CASE("schedule text: a broken field names the file, its line and the field;
         REQUIRE(at != std::string::npos);
         return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
     };
+    // The error parse_schedule raises on `bad` (a test failure if it raises none).
+    auto error_of = [](const std::string& bad) {
+        try {
+            parse_schedule(bad, "bad.json");
+        } catch (const ParseError& e) {
+            return e;
+        }
+        FAIL("expected ParseError");
+        return ParseError("", 0, "");
+    };
     std::string bad = text;
     bad.replace(bad.find("\"source_frame\": 10"), 18, "\"source_frame\": 1.5");
-    try {
-        parse_schedule(bad, "bad.json");
-        FAIL("expected ParseError");
-    } catch (const ParseError& e) {
-        CHECK(e.file() == "bad.json");
-        CHECK(e.line() == line_of("\"source_frame\": 10"));
-        CHECK(std::string(e.what()).find("drawings[1].source_frame") != std::string::npos);
-    }
+    ParseError e = error_of(bad);
+    CHECK(e.file() == "bad.json");
+    CHECK(e.line() == line_of("\"source_frame\": 10"));
+    CHECK(std::string(e.what()).find("drawings[1].source_frame") != std::string::npos);
     bad = text;
     const std::size_t at = bad.find("      \"hold\": 3,\n");
     bad.erase(at, std::strlen("      \"hold\": 3,\n"));  // drawing 0 loses its hold
-    try {
-        parse_schedule(bad, "bad.json");
-        FAIL("expected ParseError");
-    } catch (const ParseError& e) {
-        // A missing member: the line of the object that lacks it.
-        CHECK(e.line() == line_of("\"drawings\": [") + 1);
-        CHECK(std::string(e.what()).find("drawings[0].hold': missing") != std::string::npos);
-    }
+    e = error_of(bad);
+    // A missing member: the line of the object that lacks it.
+    CHECK(e.line() == line_of("\"drawings\": [") + 1);
+    CHECK(std::string(e.what()).find("drawings[0].hold': missing") != std::string::npos);
     bad = text;
     bad.replace(bad.find("\"end\": 30,"), 10, "\"end\": 30");  // a comma short
-    try {
-        parse_schedule(bad, "bad.json");
-        FAIL("expected ParseError");
-    } catch (const ParseError& e) {
-        CHECK(e.line() == line_of("\"end\": 30") + 1);
-        CHECK(std::string(e.what()).find("column ") != std::string::npos);
-    }
+    e = error_of(bad);
+    CHECK(e.line() == line_of("\"end\": 30") + 1);
+    CHECK(std::string(e.what()).find("column ") != std::string::npos);
     CHECK_THROWS_WITH_AS(parse_schedule("{\"format\": \"monaca.schedule\", \"format\": \"x\"}", "dup.json"),
                          doctest::Contains("appears twice"), ParseError);
 }
