@@ -7,9 +7,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <string>
+#include <unordered_map>
 
 namespace monaca {
 namespace detail {
@@ -106,6 +109,46 @@ std::vector<double> distances_from_lengths(const std::vector<double>& lengths, c
     return D;
 }
 
+namespace {
+std::uint64_t trajectory_hash(const Positions2D& p, int joint) {
+    // FNV-1a over the coordinates' 64-bit words (a byte at a time, its chain of multiplies was
+    // a tenth of a small interval's solve); same_trajectory decides, the hash only sorts.
+    static_assert(sizeof(Vec2) == 2 * sizeof(std::uint64_t), "a position is two doubles");
+    std::uint64_t h = 1469598103934665603ull;
+    for (int f = 0; f < p.num_frames; ++f) {
+        const Vec2& v = p.at(f, joint);
+        std::uint64_t words[2];
+        std::memcpy(words, &v, sizeof words);
+        for (std::uint64_t w : words) h = (h ^ w) * 1099511628211ull;
+    }
+    return h;
+}
+
+bool same_trajectory(const Positions2D& p, int a, int b) {
+    for (int f = 0; f < p.num_frames; ++f)
+        if (std::memcmp(&p.at(f, a), &p.at(f, b), sizeof(Vec2)) != 0) return false;
+    return true;
+}
+
+}  // namespace
+
+std::vector<int> first_identical_joint(const Positions2D& p) {
+    const int J = p.num_joints;
+    std::vector<int> first(static_cast<std::size_t>(J));
+    std::unordered_map<std::uint64_t, std::vector<int>> by_hash;  // hash -> first joints
+    for (int j = 0; j < J; ++j) {
+        std::vector<int>& same = by_hash[trajectory_hash(p, j)];
+        first[static_cast<std::size_t>(j)] = j;
+        for (int r : same)
+            if (same_trajectory(p, r, j)) {
+                first[static_cast<std::size_t>(j)] = r;
+                break;
+            }
+        if (first[static_cast<std::size_t>(j)] == j) same.push_back(j);
+    }
+    return first;
+}
+
 void JointCurves::build(const std::vector<int>& frames, int joint) {
     const std::size_t n = frames.size();
     knots_.resize(n);
@@ -120,10 +163,21 @@ void JointCurves::build(const std::vector<int>& frames, int joint) {
 void JointCurves::lengths(const std::vector<int>& frames, const std::vector<double>& W, std::vector<double>& out) {
     const int m = static_cast<int>(frames.size()) - 1, J = p_.num_joints;
     out.assign(static_cast<std::size_t>(J) * m, 0.0);
+    if (first_.empty()) first_ = first_identical_joint(p_);
+    // A joint whose trajectory repeats an earlier one's to the bit has its curve and lengths
+    // too: copied, not integrated again (the verdict of every pass reads these).
+    computed_.assign(static_cast<std::size_t>(J), -1);
     for (int j = 0; j < J; ++j) {
         if (!W.empty() && !(W[static_cast<std::size_t>(j)] > 0.0)) continue;
+        double* l = &out[static_cast<std::size_t>(j) * m];
+        int& source = computed_[static_cast<std::size_t>(first_[static_cast<std::size_t>(j)])];
+        if (source >= 0) {
+            std::copy_n(&out[static_cast<std::size_t>(source) * m], m, l);
+            continue;
+        }
         build(frames, j);
-        for (int s = 0; s < m; ++s) out[static_cast<std::size_t>(j) * m + s] = cubic_length(cubics_[s]);
+        for (int s = 0; s < m; ++s) l[s] = cubic_length(cubics_[s]);
+        source = j;
     }
 }
 

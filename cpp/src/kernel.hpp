@@ -33,6 +33,11 @@ int segment_of(const std::vector<int>& L, int kh);
 std::vector<double> distances_from_lengths(const std::vector<double>& lengths, const std::vector<double>& W,
                                            int joints, int segments);
 
+/// Per joint, the first joint whose whole trajectory is the same to the bit (itself when
+/// none): BVH zero-offset joints (CMU's 31 joints are 21 distinct trajectories) share one
+/// curve, so the solver's tables and the exact D compute each trajectory once.
+std::vector<int> first_identical_joint(const Positions2D& p);
+
 /// The curves of one interval's joints through chosen frames (Algorithm 1's "purified"
 /// curves, paper §5.1). Holds its work space, so the count's many rebuilds allocate nothing.
 class JointCurves {
@@ -59,6 +64,8 @@ private:
     std::vector<Vec2> points_;
     std::vector<Cubic<Vec2>> cubics_;
     CubicScratch<Vec2> scratch_;
+    std::vector<int> first_;     // first_identical_joint(p_), when lengths() first needs it
+    std::vector<int> computed_;  // per first joint: the joint whose lengths were computed
 };
 
 }  // namespace detail

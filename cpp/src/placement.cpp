@@ -25,7 +25,6 @@
 #include <limits>
 #include <memory>
 #include <numeric>
-#include <unordered_map>
 
 namespace monaca {
 namespace detail {
@@ -52,27 +51,24 @@ constexpr double kGaussX[kGaussPoints] = {0.06943184420297371, 0.330009478207571
 constexpr double kGaussW[kGaussPoints] = {0.17392742256872692, 0.3260725774312731, 0.3260725774312731,
                                           0.17392742256872692};
 
+// The curve models' coefficients at the Gauss points, as lane_length computes them: the
+// Catmull-Rom segment's dP/ds = c·ΔP + du·(a·m_i + b·m_j), the natural cubic's
+// ΔP + h²/6·(a·M_i + b·M_j) (c unused).
+struct ModelPoint {
+    double c, a, b;
+};
+constexpr ModelPoint catmull_rom_point(double s) {
+    return {6.0 * s * (1.0 - s), 3.0 * s * s - 4.0 * s + 1.0, 3.0 * s * s - 2.0 * s};
+}
+constexpr ModelPoint natural_point(double s) {
+    return {0.0, 1.0 - 3.0 * (1.0 - s) * (1.0 - s), 3.0 * s * s - 1.0};
+}
+constexpr ModelPoint kCatmullRomPoints[kGaussPoints] = {catmull_rom_point(kGaussX[0]), catmull_rom_point(kGaussX[1]),
+                                                        catmull_rom_point(kGaussX[2]), catmull_rom_point(kGaussX[3])};
+constexpr ModelPoint kNaturalPoints[kGaussPoints] = {natural_point(kGaussX[0]), natural_point(kGaussX[1]),
+                                                     natural_point(kGaussX[2]), natural_point(kGaussX[3])};
+
 enum Phase { kBefore = 0, kSpan = 1, kAfter = 2 };
-
-std::uint64_t trajectory_hash(const Positions2D& p, int joint) {
-    // FNV-1a over the coordinates' 64-bit words (a byte at a time, its chain of multiplies was
-    // a tenth of a small interval's solve); same_trajectory decides, the hash only sorts.
-    static_assert(sizeof(Vec2) == 2 * sizeof(std::uint64_t), "a position is two doubles");
-    std::uint64_t h = 1469598103934665603ull;
-    for (int f = 0; f < p.num_frames; ++f) {
-        const Vec2& v = p.at(f, joint);
-        std::uint64_t words[2];
-        std::memcpy(words, &v, sizeof words);
-        for (std::uint64_t w : words) h = (h ^ w) * 1099511628211ull;
-    }
-    return h;
-}
-
-bool same_trajectory(const Positions2D& p, int a, int b) {
-    for (int f = 0; f < p.num_frames; ++f)
-        if (std::memcmp(&p.at(f, a), &p.at(f, b), sizeof(Vec2)) != 0) return false;
-    return true;
-}
 
 // offsets[0..n) = 0..n − 1 ordered by value[offset], ties by offset (a stable sort). D̃ ≥ 0,
 // and the bits of a non-negative float order as the float does, so one sort of the packed
@@ -96,22 +92,19 @@ PlacementSolver::PlacementSolver(const Positions2D& p, const std::vector<double>
     // Lanes: D is linear in W and the objective in the joint count, so joints whose whole
     // trajectory is the same to the bit (BVH zero-offset joints; CMU's 31 joints are 21
     // distinct) are one lane with their weights and multiplicity added.
+    const std::vector<int> first = first_identical_joint(p);
     std::vector<int> lane_of(static_cast<std::size_t>(J), -1), representative;
-    std::unordered_map<std::uint64_t, std::vector<int>> by_hash;
     for (int j = 0; j < J; ++j) {
-        std::vector<int>& same = by_hash[trajectory_hash(p, j)];
-        for (int lane : same)
-            if (same_trajectory(p, representative[static_cast<std::size_t>(lane)], j)) {
-                lane_of[static_cast<std::size_t>(j)] = lane;
-                break;
-            }
-        if (lane_of[static_cast<std::size_t>(j)] < 0) {
+        const int r = first[static_cast<std::size_t>(j)];
+        if (r == j) {
             lane_of[static_cast<std::size_t>(j)] = static_cast<int>(representative.size());
-            same.push_back(lane_of[static_cast<std::size_t>(j)]);
             representative.push_back(j);
+        } else {
+            lane_of[static_cast<std::size_t>(j)] = lane_of[static_cast<std::size_t>(r)];
         }
     }
     lanes_ = static_cast<int>(representative.size());
+    lane_len_.resize(static_cast<std::size_t>(lanes_));
     weight_.assign(static_cast<std::size_t>(lanes_), 0.0);
     multiplicity_.assign(static_cast<std::size_t>(lanes_), 0.0);
     for (int j = 0; j < J; ++j) {
@@ -163,50 +156,48 @@ PlacementSolver::PlacementSolver(const Positions2D& p, const std::vector<double>
 // the split), and it is additive, which the programme needs. From the prefix sums, a block
 // [a, b] shown by c costs S2(a..b) − 2 C(c)·S1(a..b) + (b − a + 1)|C(c)|²; the cross terms at
 // the segment's ends are per frame (at_next_, at_self_), so a segment costs two dot products
-// over the lanes, both with S1 at its middle.
-double PlacementSolver::objective(int fi, int fj) const {
-    const int mid = (fi + fj) / 2;
+// over the lanes, C(fi)·S1 and C(fj)·S1 at its middle (cross_at), which neighbouring segments
+// share: build_tables computes each once.
+double PlacementSolver::cross_at(int f, int mid) const {
     const std::size_t L = static_cast<std::size_t>(lanes_);
     const double* sx = &s1x_[static_cast<std::size_t>(mid + 1) * L];
     const double* sy = &s1y_[static_cast<std::size_t>(mid + 1) * L];
-    const double* ix = &wx_[static_cast<std::size_t>(fi) * L];
-    const double* iy = &wy_[static_cast<std::size_t>(fi) * L];
-    const double* jx = &wx_[static_cast<std::size_t>(fj) * L];
-    const double* jy = &wy_[static_cast<std::size_t>(fj) * L];
-    // Two partial sums each, of the even and the odd lanes: one SSE2 register (the compiler
-    // keeps a sum's order, so it cannot vectorize the plain loop); the scalar fallback adds in
-    // the same order, to the same bits.
-    double u0 = 0.0, u1 = 0.0, v0 = 0.0, v1 = 0.0;
+    const double* wx = &wx_[static_cast<std::size_t>(f) * L];
+    const double* wy = &wy_[static_cast<std::size_t>(f) * L];
+    // Two partial sums, of the even and the odd lanes: one SSE2 register (the compiler keeps a
+    // sum's order, so it cannot vectorize the plain loop); the scalar fallback adds in the
+    // same order, to the same bits.
+    double u0 = 0.0, u1 = 0.0;
     std::size_t q = 0;
 #if (defined(__SSE2__) || defined(_M_X64)) && !defined(MONACA_NO_SIMD)
-    __m128d u2 = _mm_setzero_pd(), v2 = _mm_setzero_pd();
-    for (; q + 1 < L; q += 2) {
-        const __m128d x = _mm_loadu_pd(sx + q), y = _mm_loadu_pd(sy + q);
-        u2 = _mm_add_pd(u2, _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(ix + q), x), _mm_mul_pd(_mm_loadu_pd(iy + q), y)));
-        v2 = _mm_add_pd(v2, _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(jx + q), x), _mm_mul_pd(_mm_loadu_pd(jy + q), y)));
-    }
+    __m128d u2 = _mm_setzero_pd();
+    for (; q + 1 < L; q += 2)
+        u2 = _mm_add_pd(u2, _mm_add_pd(_mm_mul_pd(_mm_loadu_pd(wx + q), _mm_loadu_pd(sx + q)),
+                                       _mm_mul_pd(_mm_loadu_pd(wy + q), _mm_loadu_pd(sy + q))));
     u0 = _mm_cvtsd_f64(u2);
     u1 = _mm_cvtsd_f64(_mm_unpackhi_pd(u2, u2));
-    v0 = _mm_cvtsd_f64(v2);
-    v1 = _mm_cvtsd_f64(_mm_unpackhi_pd(v2, v2));
 #else
     for (; q + 1 < L; q += 2) {
-        u0 += ix[q] * sx[q] + iy[q] * sy[q];
-        u1 += ix[q + 1] * sx[q + 1] + iy[q + 1] * sy[q + 1];
-        v0 += jx[q] * sx[q] + jy[q] * sy[q];
-        v1 += jx[q + 1] * sx[q + 1] + jy[q + 1] * sy[q + 1];
+        u0 += wx[q] * sx[q] + wy[q] * sy[q];
+        u1 += wx[q + 1] * sx[q + 1] + wy[q + 1] * sy[q + 1];
     }
 #endif
-    if (q < L) {
-        u0 += ix[q] * sx[q] + iy[q] * sy[q];
-        v0 += jx[q] * sx[q] + jy[q] * sy[q];
-    }
-    const double u = u0 + u1, v = v0 + v1;
+    if (q < L) u0 += wx[q] * sx[q] + wy[q] * sy[q];
+    return u0 + u1;
+}
+
+double PlacementSolver::objective(int fi, int fj, double u, double v) const {
+    const int mid = (fi + fj) / 2;
     const std::size_t i = static_cast<std::size_t>(fi), j = static_cast<std::size_t>(fj), h = static_cast<std::size_t>(mid);
     // Frames fi + 1 .. mid shown by fi, mid + 1 .. fj − 1 by fj.
     const double left = (s2_[h + 1] - s2_[i + 1]) - 2.0 * (u - at_next_[i]) + static_cast<double>(mid - fi) * c2_[i];
     const double right = (s2_[j] - s2_[h + 1]) - 2.0 * (at_self_[j] - v) + static_cast<double>(fj - 1 - mid) * c2_[j];
     return std::max(0.0, left) + std::max(0.0, right);
+}
+
+double PlacementSolver::objective(int fi, int fj) const {
+    const int mid = (fi + fj) / 2;
+    return objective(fi, fj, cross_at(fi, mid), cross_at(fj, mid));
 }
 
 double PlacementSolver::stepped_cost(const std::vector<int>& frames) const {
@@ -252,8 +243,38 @@ double PlacementSolver::surrogate(int fi, int fj) const {
         }
         return s0 + s1;
     }
-    for (std::size_t q = 0; q < L; ++q)
-        if (norm_[q] > 0.0) sum += norm_[q] * lane_length(fi, fj, q);
+    // The curve models: every lane's length first (two lanes at a time where SSE2 is), then
+    // the same sum in lane order as a lane at a time would add it.
+    double* len = lane_len_.data();
+    std::size_t q = 0;
+#if (defined(__SSE2__) || defined(_M_X64)) && !defined(MONACA_NO_SIMD)
+    const std::size_t i = static_cast<std::size_t>(fi) * L, j = static_cast<std::size_t>(fj) * L;
+    const bool natural = model_ == Model::NaturalSpline;
+    const __m128d h2 = _mm_set1_pd(static_cast<double>(fj - fi) * static_cast<double>(fj - fi) / 6.0);
+    for (; q + 1 < L; q += 2) {
+        const __m128d dx = _mm_sub_pd(_mm_loadu_pd(&x_[j + q]), _mm_loadu_pd(&x_[i + q]));
+        const __m128d dy = _mm_sub_pd(_mm_loadu_pd(&y_[j + q]), _mm_loadu_pd(&y_[i + q]));
+        const __m128d fxi = _mm_loadu_pd(&fx_[i + q]), fxj = _mm_loadu_pd(&fx_[j + q]);
+        const __m128d fyi = _mm_loadu_pd(&fy_[i + q]), fyj = _mm_loadu_pd(&fy_[j + q]);
+        const __m128d du = natural ? h2 : _mm_sqrt_pd(_mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy))));
+        __m128d acc = _mm_setzero_pd();
+        for (int g = 0; g < kGaussPoints; ++g) {
+            const ModelPoint& k = natural ? kNaturalPoints[g] : kCatmullRomPoints[g];
+            const __m128d a = _mm_mul_pd(du, _mm_set1_pd(k.a)), b = _mm_mul_pd(du, _mm_set1_pd(k.b));
+            // The sums in lane_length's order: (c·Δ + a·f_i) + b·f_j, natural (Δ + a·f_i) + b·f_j.
+            const __m128d cx = natural ? dx : _mm_mul_pd(_mm_set1_pd(k.c), dx);
+            const __m128d cy = natural ? dy : _mm_mul_pd(_mm_set1_pd(k.c), dy);
+            const __m128d vx = _mm_add_pd(_mm_add_pd(cx, _mm_mul_pd(a, fxi)), _mm_mul_pd(b, fxj));
+            const __m128d vy = _mm_add_pd(_mm_add_pd(cy, _mm_mul_pd(a, fyi)), _mm_mul_pd(b, fyj));
+            acc = _mm_add_pd(acc, _mm_mul_pd(_mm_set1_pd(kGaussW[g]),
+                                             _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(vx, vx), _mm_mul_pd(vy, vy)))));
+        }
+        _mm_storeu_pd(len + q, acc);
+    }
+#endif
+    for (; q < L; ++q) len[q] = lane_length(fi, fj, q);
+    for (q = 0; q < L; ++q)
+        if (norm_[q] > 0.0) sum += norm_[q] * len[q];
     return sum;
 }
 
@@ -269,8 +290,7 @@ double PlacementSolver::lane_length(int fi, int fj, std::size_t q) const {
         // derivatives there: dP/ds = ΔP + h²/6 ((1 − 3(1−s)²) M_i + (3s² − 1) M_j).
         const double h2 = static_cast<double>(fj - fi) * static_cast<double>(fj - fi) / 6.0;
         for (int g = 0; g < kGaussPoints; ++g) {
-            const double s = kGaussX[g], u = 1.0 - s;
-            const double a = h2 * (1.0 - 3.0 * u * u), b = h2 * (3.0 * s * s - 1.0);
+            const double a = h2 * kNaturalPoints[g].a, b = h2 * kNaturalPoints[g].b;
             const double vx = dx + a * fx_[i] + b * fx_[j], vy = dy + a * fy_[i] + b * fy_[j];
             len += kGaussW[g] * std::sqrt(vx * vx + vy * vy);
         }
@@ -281,8 +301,8 @@ double PlacementSolver::lane_length(int fi, int fj, std::size_t q) const {
     // dP/ds = 6s(1 − s) ΔP + (3s² − 4s + 1) du m_i + (3s² − 2s) du m_j.
     const double du = std::sqrt(std::sqrt(dx * dx + dy * dy));
     for (int g = 0; g < kGaussPoints; ++g) {
-        const double s = kGaussX[g];
-        const double c = 6.0 * s * (1.0 - s), a = du * (3.0 * s * s - 4.0 * s + 1.0), b = du * (3.0 * s * s - 2.0 * s);
+        const ModelPoint& k = kCatmullRomPoints[g];
+        const double c = k.c, a = du * k.a, b = du * k.b;
         const double vx = c * dx + a * fx_[i] + b * fx_[j], vy = c * dy + a * fy_[i] + b * fy_[j];
         len += kGaussW[g] * std::sqrt(vx * vx + vy * vy);
     }
@@ -446,10 +466,21 @@ void PlacementSolver::build_tables() {
         t_.out.assign(MB, 0);
     }
     // Segments by their start i (t_.ds, t_.obj: what a transition from i reads, in one row) and
-    // by their end j (t_.d: what the candidates of j are sorted by).
+    // by their end j (t_.d: what the candidates of j are sorted by). The objective's cross
+    // terms at a segment's middle: in a row the middle rises with the end, so (fi, middle)
+    // repeats from one end to the next; (fj, middle) repeats from one row to the next, kept
+    // per end.
+    std::vector<int> end_mid;
+    std::vector<double> end_cross;
+    if (!obj_valid && !even) {
+        end_mid.assign(static_cast<std::size_t>(M_), -1);
+        end_cross.resize(static_cast<std::size_t>(M_));
+    }
     for (int i = 0; i + 1 < M_; ++i) {
         const int fi = t_.frame[static_cast<std::size_t>(i)];
         const int count = std::min(B_, M_ - 1 - i);
+        int start_mid = -1;
+        double start_cross = 0.0;
         for (int t = ends_only && i > 0 ? M_ - 2 - i : 0; t < count; ++t) {
             const int j = i + t + 1, fj = t_.frame[static_cast<std::size_t>(j)];
             const std::size_t at = static_cast<std::size_t>(i) * B_ + t;
@@ -457,7 +488,22 @@ void PlacementSolver::build_tables() {
                 t_.ds[at] = static_cast<float>(surrogate(fi, fj));
                 t_.d[static_cast<std::size_t>(j) * B_ + t] = t_.ds[at];
             }
-            if (!obj_valid) t_.obj[at] = even ? static_cast<float>(even_cost(t_.ds[at])) : static_cast<float>(objective(fi, fj));
+            if (obj_valid) continue;
+            if (even) {
+                t_.obj[at] = static_cast<float>(even_cost(t_.ds[at]));
+                continue;
+            }
+            const int mid = (fi + fj) / 2;
+            if (mid != start_mid) {
+                start_mid = mid;
+                start_cross = cross_at(fi, mid);
+            }
+            const std::size_t e = static_cast<std::size_t>(j);
+            if (mid != end_mid[e]) {
+                end_mid[e] = mid;
+                end_cross[e] = cross_at(fj, mid);
+            }
+            t_.obj[at] = static_cast<float>(objective(fi, fj, start_cross, end_cross[e]));
         }
     }
     std::vector<std::uint64_t> keys;

@@ -106,6 +106,8 @@ private:
     using Index = std::size_t;
     double surrogate(int fi, int fj) const;
     double lane_length(int fi, int fj, std::size_t lane) const;
+    double cross_at(int f, int mid) const;
+    double objective(int fi, int fj, double cross_i, double cross_j) const;
     double objective(int fi, int fj) const;
     void build_tables();
     void record_terminal();
@@ -135,6 +137,7 @@ private:
     Model model_ = Model::Chord;
     std::vector<double> norm_;
     std::vector<double> fx_, fy_;
+    mutable std::vector<double> lane_len_;  // surrogate()'s per-lane lengths
     int calibration_ = 0;                // bumps when the calibration changes
 
     double state_budget_ = kStateBudget;

@@ -5,6 +5,8 @@
 #include "monaca/curves.hpp"
 #include "monaca/error.hpp"
 
+#include "kernel.hpp"  // private: first_identical_joint, JointCurves
+
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -153,4 +155,39 @@ TEST_CASE("adjacent_ratio: the not-extreme measure of Eq. (2)") {
     CHECK(adjacent_ratio({0.1, 0.15, 0.75}) == doctest::Approx(5.0));
     CHECK(adjacent_ratio({0.0, 0.0, 1.0}) == std::numeric_limits<double>::infinity());
     CHECK(adjacent_ratio({0.0, 0.0}) == 1.0);  // two still segments count as equal
+}
+
+// kernel.hpp (private): joints whose trajectories are the same to the bit share one curve; the
+// exact D then integrates each trajectory once and copies it. A copy must give the lengths its
+// own curve gives, also when the first joint of its class is left out (W = 0), and one bit of
+// difference keeps two joints apart.
+TEST_CASE("identical trajectories: found to the bit, their lengths computed once and equal") {
+    const int N = 40;
+    Positions2D p(N + 1, 5);
+    for (int k = 0; k <= N; ++k) {
+        const double t = static_cast<double>(k) / N;
+        p.at(k, 0) = Vec2(std::sin(3.0 * t), t * t);
+        p.at(k, 1) = Vec2(t, std::cos(2.0 * t));
+        p.at(k, 2) = p.at(k, 0);
+        p.at(k, 3) = p.at(k, 1);
+        p.at(k, 4) = p.at(k, 0);
+    }
+    p.at(N, 4).x = std::nextafter(p.at(N, 4).x, 2.0);  // one bit from joint 0
+    CHECK(detail::first_identical_joint(p) == std::vector<int>{0, 1, 0, 1, 4});
+
+    const std::vector<int> frames{0, 7, 19, 26, 40};
+    for (CurveType curve : {CurveType::CatmullRom, CurveType::NaturalCubic, CurveType::Linear}) {
+        const std::vector<double> W{0.0, 1.0, 2.0, 0.5, 1.0};  // joint 0, its class's first, left out
+        std::vector<double> all;
+        detail::JointCurves(p, curve).lengths(frames, W, all);
+        const std::size_t m = frames.size() - 1;
+        for (int j = 1; j < 5; ++j) {
+            Positions2D alone(N + 1, 1);
+            for (int k = 0; k <= N; ++k) alone.at(k, 0) = p.at(k, j);
+            std::vector<double> own;
+            detail::JointCurves(alone, curve).lengths(frames, {}, own);
+            for (std::size_t s = 0; s < m; ++s) CHECK(all[static_cast<std::size_t>(j) * m + s] == own[s]);
+        }
+        for (std::size_t s = 0; s < m; ++s) CHECK(all[s] == 0.0);  // W_0 = 0: not computed
+    }
 }
