@@ -5,7 +5,7 @@
 # non-zero on any failure or sanitizer report. The build takes the portable fallbacks
 # (-DMONACA_SCALAR=ON: no SSE2 paths, two-word 128-bit sums), so CI compiles and tests them;
 # scripts/test.sh tests the SIMD paths.
-#   scripts/sanitize.sh            MONACA_JOBS=N sets the build parallelism (default 2)
+#   scripts/sanitize.sh            MONACA_JOBS=N sets the build and test parallelism (default 2)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -49,7 +49,7 @@ log="$build/ctest.log"
 status=0
 ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=0:detect_stack_use_after_return=1 \
 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-  ctest --test-dir "$build" -R '^cpp\.' --output-on-failure --output-log "$log" || status=$?
+  ctest --test-dir "$build" -R '^cpp\.' -j"${MONACA_JOBS:-2}" --output-on-failure --output-log "$log" || status=$?
 # A report always fails its test (halt_on_error, -fno-sanitize-recover); the log is searched
 # as well so that nothing printed by a sanitizer can pass unnoticed.
 if grep -E -q "ERROR: (AddressSanitizer|LeakSanitizer)|runtime error:|UndefinedBehaviorSanitizer" "$log"; then

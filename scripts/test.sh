@@ -28,7 +28,7 @@ generator=()
 command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
 cmake -S . -B build/cpp "${generator[@]}" -DMONACA_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=Release >/dev/null
 step "C++ build" cmake --build build/cpp -j2
-step ctest ctest --test-dir build/cpp --output-on-failure
+step ctest ctest --test-dir build/cpp --output-on-failure -j2
 step sanitize bash scripts/sanitize.sh
 # The fuzz targets on sanitize.sh's instrumented library (built with clang there).
 if grep -q '^MONACA_BUILD_FUZZERS:BOOL=ON' build/asan/CMakeCache.txt; then
