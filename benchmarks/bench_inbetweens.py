@@ -130,7 +130,7 @@ def growth(repeat: int) -> str:
     r = monaca.convert(m, keyposes=1, inbetweens=1, fast=False, keyposes__extremes=False)
     i = max(range(len(r.schedule.intervals)), key=lambda k: r.schedule.intervals[k].end - r.schedule.intervals[k].start)
     iv = r.interval_projection(i)
-    roles = r.analysis["roles"].as_dict()
+    roles = r.analysis.roles.as_dict()
     from monaca.plots import MAIN_ROLES
 
     main = sorted({int(roles[n]) for n in MAIN_ROLES if n in roles})
@@ -174,7 +174,7 @@ def spacing_table() -> str:
         for m in methods:
             r = ref if m == "monaca" else monaca.convert(motion, method=m)
             q = quality(r, fast_intervals=fast)
-            W = r.analysis["weights"]
+            W = r.analysis.weights
             for i in rated:
                 iv = r.schedule.intervals[i]
                 acc[m]["c12"].append(bool(q.c1[i] and q.c2[i]))

@@ -134,12 +134,12 @@ def extraction_jobs(res):
     conversion with the counts it chose, MoNACA's automatic count, a check of the latter
     against the pipeline, and the total count."""
     sch, an = res.schedule, res.analysis
-    proj = np.asarray(an["projected"], dtype=np.float64)
+    proj = np.asarray(an.projected, dtype=np.float64)
     world = np.ascontiguousarray(res.working.world_positions(), dtype=np.float64)
     first = int(sch.source.first_frame)
     keys = [int(k) for k in sch.keyposes]
-    weights = an.get("weights")
-    if weights is None or len(weights) != len(sch.intervals):
+    weights = list(an.weights)
+    if len(weights) != len(sch.intervals):
         ent, mean = P.joint_weighting(proj[first:], [k - first for k in keys])
         weights = [P.joint_weights(res.interval_projection(i), ent, mean) for i in range(len(sch.intervals))]
     base = _inbetween_settings(sch)
@@ -149,10 +149,10 @@ def extraction_jobs(res):
     ivs = []
     for i, iv in enumerate(sch.intervals):
         a, b = iv.start, iv.end
-        n = int(an["inbetweens"][i]["count"])
+        n = int(an.inbetweens[i].count)
         # The pipeline keeps a slot per obake of a fast interval when obake hold a whole koma.
         held = iv.koma if obake_hold == 0 else min(obake_hold, iv.koma)
-        reserved = obake if an["fast"][i] and held == iv.koma else 0
+        reserved = obake if an.fast[i] and held == iv.koma else 0
         max_count = max(0, min(slots[i] - 1 - reserved, b - a - 1))
         ivs.append((a, b, n, max_count, np.ascontiguousarray(res.interval_projection(i)),
                     np.asarray(weights[i], dtype=np.float64)))
@@ -180,8 +180,8 @@ def extraction_jobs(res):
 
     def check_auto(frames_per_interval):
         """Intervals where the replayed automatic count is not what the pipeline chose."""
-        return [i for i, (fr, d) in enumerate(zip(frames_per_interval, an["inbetweens"]))
-                if list(fr) != list(d["frames"])]
+        return [i for i, (fr, d) in enumerate(zip(frames_per_interval, an.inbetweens))
+                if list(fr) != list(d.frames)]
 
     return jobs, monaca_auto, check_auto, sum(n for _, _, n, *_ in ivs)
 

@@ -125,6 +125,12 @@ monaca_py::AnyDict keypose_result(const KeyposeResult& r) {
 }  // namespace
 
 void bind_analysis(py::module_& m) {
+    py::class_<KeyposeCandidate>(m, "KeyposeCandidate", "A speed valley considered as a key pose (keyposes.hpp).")
+        .def_readonly("frame", &KeyposeCandidate::frame)
+        .def_readonly("strength", &KeyposeCandidate::strength)
+        .def_readonly("relative_strength", &KeyposeCandidate::relative_strength)
+        .def_readonly("rank", &KeyposeCandidate::rank)
+        .def_readonly("selected", &KeyposeCandidate::selected);
     m.def("keypose_settings_defaults", [] { return keypose_dict(KeyposeSettings{}); });
     m.def("contact_settings_defaults", [] { return contact_dict(ContactSettings{}); });
     m.def(

@@ -19,6 +19,7 @@
 #include <string>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 namespace monaca_py {
 
@@ -64,6 +65,40 @@ py::array to_numpy(Arr&& a, int k) {
     auto* heap = new A(std::forward<Arr>(a));
     py::capsule owner(heap, frames_joints_capsule_name(k), [](void* p) { delete static_cast<A*>(p); });
     return view_frames_joints(*heap, k, owner);
+}
+
+namespace detail {
+inline void release_capsule_context(PyObject* capsule) {
+    Py_XDECREF(static_cast<PyObject*>(PyCapsule_GetContext(capsule)));
+}
+}  // namespace detail
+
+/// A read-only (F, J, K) float64 view of a FrameJointArray that lives inside `owner` (the
+/// Python object holding the C++ value that contains it, e.g. a conversion's Analysis): no
+/// copy. The array's base is a capsule named as to_numpy's, pointing at `a` and holding a
+/// reference to `owner`, so the storage lives as long as the array and frames_joints_arg
+/// takes it back without a copy. Read-only because every access views the same storage.
+template <class Arr>
+py::array member_view(const Arr& a, int k, py::handle owner) {
+    PyObject* raw = PyCapsule_New(const_cast<Arr*>(&a), frames_joints_capsule_name(k), &detail::release_capsule_context);
+    if (raw == nullptr) throw py::error_already_set();
+    auto capsule = py::reinterpret_steal<py::capsule>(raw);
+    if (PyCapsule_SetContext(raw, owner.inc_ref().ptr()) != 0) {
+        owner.dec_ref();
+        throw py::error_already_set();
+    }
+    py::array out = view_frames_joints(const_cast<Arr&>(a), k, capsule);
+    out.attr("setflags")(py::arg("write") = false);
+    return out;
+}
+
+/// A read-only (n,) view of a vector that lives inside `owner` (as member_view).
+template <class T>
+Array<T, 0> vector_view(const std::vector<T>& v, py::handle owner) {
+    py::array_t<T> out(std::vector<py::ssize_t>{static_cast<py::ssize_t>(v.size())},
+                       std::vector<py::ssize_t>{static_cast<py::ssize_t>(sizeof(T))}, v.data(), owner);
+    out.attr("setflags")(py::arg("write") = false);
+    return py::reinterpret_steal<Array<T, 0>>(out.release());
 }
 
 /// Copies an (F, J, K) array into a FrameJointArray of K-vectors, checking the shape and

@@ -8,6 +8,7 @@
 #include "monaca/extremes.hpp"
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace py = pybind11;
@@ -81,6 +82,19 @@ monaca_py::DictList extreme_list(const std::vector<Extreme>& v) {
 }  // namespace
 
 void bind_defects(py::module_& m) {
+    py::class_<Defect>(m, "Defect", "A capture defect (defects.hpp): kind, frames (first, last), action, joint, size.")
+        .def_property_readonly("kind", [](const Defect& d) { return std::string(to_string(d.kind)); })
+        .def_property_readonly("frames", [](const Defect& d) { return std::make_pair(d.frames.first, d.frames.last); })
+        .def_property_readonly("action", [](const Defect& d) { return std::string(to_string(d.action)); })
+        .def_readonly("joint", &Defect::joint)
+        .def_readonly("size", &Defect::size);
+    py::class_<Extreme>(m, "Extreme", "A limb extreme or a root apex (extremes.hpp); `selected`: it became a key pose.")
+        .def_readonly("frame", &Extreme::frame)
+        .def_readonly("joint", &Extreme::joint)
+        .def_readonly("apex", &Extreme::apex)
+        .def_readonly("prominence", &Extreme::prominence)
+        .def_readonly("value", &Extreme::value)
+        .def_readonly("selected", &Extreme::selected);
     m.def("defect_settings_defaults", &defect_defaults);
     m.def("extreme_settings_defaults", &extreme_defaults);
     m.def(

@@ -9,6 +9,7 @@
 #include "monaca/partition.hpp"
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace py = pybind11;
@@ -83,6 +84,26 @@ void bind_partition(py::module_& m) {
         .def_readonly("band", &InbetweenResult::band)
         .def_readonly("dtw_error", &InbetweenResult::dtw_error)
         .def_readonly("cap_hit", &InbetweenResult::cap_hit);
+
+    py::class_<FastMotionResult>(m, "FastMotionResult",
+                                 "One fast interval's drawings (fast_motion.hpp); frames are local to the interval.")
+        .def_property_readonly("frames", [](const FastMotionResult& r) { return ints_to_numpy(r.frames); },
+                               "(drawings,) local frames of the non-obake drawings, keys included")
+        .def_property_readonly("distances", [](const FastMotionResult& r) { return doubles_to_numpy(r.distances); },
+                               "(drawings - 1,) D per segment of frames (Algorithm 1)")
+        .def_property_readonly("omitted", [](const FastMotionResult& r) { return std::make_pair(r.omitted.first, r.omitted.last); },
+                               "(a, b): local frames of the omitted span's ends (both drawings)")
+        .def_readonly("omitted_segment", &FastMotionResult::omitted_segment)
+        .def_property_readonly("obake", [](const FastMotionResult& r) { return ints_to_numpy(r.obake); },
+                               "(obake,) local frames of the ghost drawings, strictly inside the span")
+        .def_readonly("omitted_share", &FastMotionResult::omitted_share)
+        .def_readonly("count", &FastMotionResult::count)
+        .def_readonly("requested", &FastMotionResult::requested)
+        .def_property_readonly("relaxation", [](const FastMotionResult& r) { return std::string(to_string(r.relaxation)); })
+        .def_readonly("conditions", &FastMotionResult::conditions)
+        .def_readonly("applied", &FastMotionResult::applied)
+        .def_readonly("passes", &FastMotionResult::passes)
+        .def_readonly("margin", &FastMotionResult::margin);
 
     m.def("joint_entropy", [](const monaca_py::Positions2DArg& clip) {
         const Positions2D p = positions(clip, "clip");

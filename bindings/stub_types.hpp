@@ -27,6 +27,17 @@ constexpr auto dim_name() {
 
 inline bool any_object(PyObject*) { return true; }
 
+// The dtype's name in the stubs: numpy's own, but numpy.bool_ for bool, the name both numpy
+// 1.x and 2.x stubs know (pybind11 writes numpy.bool, which numpy 1.x lacks).
+template <class T>
+struct dtype_name {
+    static constexpr auto name = py::detail::npy_format_descriptor<T>::name;
+};
+template <>
+struct dtype_name<bool> {
+    static constexpr auto name = py::detail::const_name("numpy.bool_");
+};
+
 }  // namespace stub_detail
 
 /// An array result of element T and shape D... (0: any length), e.g. Array<double, 0, 0, 3>
@@ -96,6 +107,14 @@ using DictList = py::typing::List<AnyDict>;
 /// Frame ranges (first, last) as a list of pairs.
 using SpanList = py::typing::List<py::typing::Tuple<py::int_, py::int_>>;
 
+/// A list whose items are a bound class T or None: list[T | None] in the stubs (written here
+/// rather than with py::typing::Optional, which pybind11 2.12 lacks).
+template <class T>
+class OptionalList : public py::list {
+public:
+    PYBIND11_OBJECT_DEFAULT(OptionalList, py::list, PyList_Check)
+};
+
 }  // namespace monaca_py
 
 namespace pybind11 {
@@ -105,7 +124,12 @@ template <class T, int... D>
 struct handle_type_name<monaca_py::Array<T, D...>> {
     static constexpr auto name = const_name("numpy.ndarray[tuple[") +
                                  concat(monaca_py::stub_detail::dim_name<D>()...) + const_name("], numpy.dtype[") +
-                                 npy_format_descriptor<T>::name + const_name("]]");
+                                 monaca_py::stub_detail::dtype_name<T>::name + const_name("]]");
+};
+
+template <class T>
+struct handle_type_name<monaca_py::OptionalList<T>> {
+    static constexpr auto name = const_name("list[") + make_caster<T>::name + const_name(" | None]");
 };
 
 template <>

@@ -40,7 +40,7 @@ def from_conversion(clip: str, index: int, **settings):
     name keyposes__extremes=False, so that they stay the intervals their tests were written for."""
     r = monaca.convert(monaca.read_bvh(str(MOCAP / clip)), **settings)
     iv = r.schedule.intervals[index]
-    return r.interval_projection(index), np.asarray(r.analysis["weights"][index]), (iv.start, iv.end)
+    return r.interval_projection(index), np.asarray(r.analysis.weights[index]), (iv.start, iv.end)
 
 
 def main() -> None:

@@ -25,7 +25,7 @@ from .errors import (
 )
 from . import _core
 from ._typing import ArrayLike
-from ._core import Motion, RoleMap, Skeleton
+from ._core import Analysis, Motion, RoleMap, Skeleton
 from .curves import Curve, dtw_distance
 from . import analysis
 from . import defects, extremes
@@ -114,6 +114,7 @@ __all__ = [
     "convert",
     "Settings",
     "ConversionResult",
+    "Analysis",
     "setting_infos",
     "Schedule",
     "read_schedule",

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Curve2D', 'Curve3D', 'InbetweenResult', 'InbetweenSettings', 'MORISHIMA_MAX_FRAMES', 'Motion', 'ROBERTS_MAX_FRAMES', 'RoleMap', 'Skeleton', 'ViewAnalysis', 'adjacent_ratio', 'analyse_views', 'apply_fast_motion', 'camera_defaults', 'character_height', 'choose_inbetweens', 'contact_settings_defaults', 'contact_spans', 'convert', 'count_inbetweens', 'cut_settings_defaults', 'defect_settings_defaults', 'detect_defects', 'detect_roles', 'detect_tpose_frame', 'downsample_frames', 'dtw_distance', 'edit_drawings', 'extreme_settings_defaults', 'face_directions', 'face_directions_from_bone', 'fastest_frame', 'fit_camera', 'foot_contacts', 'format_bvh', 'format_gltf', 'gaussian_lowpass', 'imaginary_line', 'interval_speed', 'joint_displacements', 'joint_entropy', 'joint_weighting', 'joint_weights', 'key_out_frames', 'keypose_settings_defaults', 'limb_extremes', 'limb_names', 'measure_inbetweens', 'morishima_inbetweens', 'morishima_objective', 'morishima_pose_distance', 'name_tokens', 'normalize_schedule', 'normalize_settings', 'optimal_view', 'parse_bvh', 'partition_even', 'partition_tsume', 'peak_prominences', 'plan_cuts', 'plan_interval_twist', 'pose_edit_settings_defaults', 'project', 'read_bvh', 'read_gltf', 'read_schedule_text', 'rebuild_error', 'rebuild_trajectories', 'roberts_error_table', 'roberts_inbetweens', 'roberts_keyframes', 'roberts_segment_error', 'roberts_selection_error', 'role_names', 'root_apexes', 'schedule_id', 'segment_distances', 'select_keyposes', 'select_keyposes_from_speed', 'setting_infos', 'single_camera_plan', 'spacing_conditions', 'speed_distribution', 'torso_twist', 'two_bone_ik', 'validate_camera', 'validate_contact_settings', 'validate_cut_settings', 'validate_keypose_settings', 'validate_pose_edit_settings', 'validate_view_settings', 'view_score', 'view_settings_defaults', 'write_bvh', 'write_file_atomic', 'write_file_text_atomic', 'write_gltf']
+__all__: list[str] = ['Analysis', 'Curve2D', 'Curve3D', 'Defect', 'Extreme', 'FastMotionResult', 'InbetweenResult', 'InbetweenSettings', 'KeyposeCandidate', 'MORISHIMA_MAX_FRAMES', 'Motion', 'ROBERTS_MAX_FRAMES', 'RoleMap', 'Skeleton', 'StageTime', 'ViewAnalysis', 'adjacent_ratio', 'analyse_views', 'apply_fast_motion', 'camera_defaults', 'character_height', 'choose_inbetweens', 'contact_settings_defaults', 'contact_spans', 'convert', 'count_inbetweens', 'cut_settings_defaults', 'defect_settings_defaults', 'detect_defects', 'detect_roles', 'detect_tpose_frame', 'downsample_frames', 'dtw_distance', 'edit_drawings', 'extreme_settings_defaults', 'face_directions', 'face_directions_from_bone', 'fastest_frame', 'fit_camera', 'foot_contacts', 'format_bvh', 'format_gltf', 'gaussian_lowpass', 'imaginary_line', 'interval_speed', 'joint_displacements', 'joint_entropy', 'joint_weighting', 'joint_weights', 'key_out_frames', 'keypose_settings_defaults', 'limb_extremes', 'limb_names', 'measure_inbetweens', 'morishima_inbetweens', 'morishima_objective', 'morishima_pose_distance', 'name_tokens', 'normalize_schedule', 'normalize_settings', 'optimal_view', 'parse_bvh', 'partition_even', 'partition_tsume', 'peak_prominences', 'plan_cuts', 'plan_interval_twist', 'pose_edit_settings_defaults', 'project', 'read_bvh', 'read_gltf', 'read_schedule_text', 'rebuild_error', 'rebuild_trajectories', 'roberts_error_table', 'roberts_inbetweens', 'roberts_keyframes', 'roberts_segment_error', 'roberts_selection_error', 'role_names', 'root_apexes', 'schedule_id', 'segment_distances', 'select_keyposes', 'select_keyposes_from_speed', 'setting_infos', 'single_camera_plan', 'spacing_conditions', 'speed_distribution', 'torso_twist', 'two_bone_ik', 'validate_camera', 'validate_contact_settings', 'validate_cut_settings', 'validate_keypose_settings', 'validate_pose_edit_settings', 'validate_view_settings', 'view_score', 'view_settings_defaults', 'write_bvh', 'write_file_atomic', 'write_file_text_atomic', 'write_gltf']
 class Skeleton:
     """
     Joint names, hierarchy (parent < child), rest offsets, channels.
@@ -280,6 +280,117 @@ class InbetweenResult:
     @property
     def still(self) -> bool:
         ...
+class FastMotionResult:
+    """
+    One fast interval's drawings (fast_motion.hpp); frames are local to the interval.
+    """
+    @property
+    def applied(self) -> bool:
+        ...
+    @property
+    def conditions(self) -> bool:
+        ...
+    @property
+    def count(self) -> int:
+        ...
+    @property
+    def distances(self) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.float64]]:
+        """
+        (drawings - 1,) D per segment of frames (Algorithm 1)
+        """
+    @property
+    def frames(self) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.int32]]:
+        """
+        (drawings,) local frames of the non-obake drawings, keys included
+        """
+    @property
+    def margin(self) -> float:
+        ...
+    @property
+    def obake(self) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.int32]]:
+        """
+        (obake,) local frames of the ghost drawings, strictly inside the span
+        """
+    @property
+    def omitted(self) -> tuple[int, int]:
+        """
+        (a, b): local frames of the omitted span's ends (both drawings)
+        """
+    @property
+    def omitted_segment(self) -> int:
+        ...
+    @property
+    def omitted_share(self) -> float:
+        ...
+    @property
+    def passes(self) -> int:
+        ...
+    @property
+    def relaxation(self) -> str:
+        ...
+    @property
+    def requested(self) -> int:
+        ...
+class KeyposeCandidate:
+    """
+    A speed valley considered as a key pose (keyposes.hpp).
+    """
+    @property
+    def frame(self) -> int:
+        ...
+    @property
+    def rank(self) -> int:
+        ...
+    @property
+    def relative_strength(self) -> float:
+        ...
+    @property
+    def selected(self) -> bool:
+        ...
+    @property
+    def strength(self) -> float:
+        ...
+class Defect:
+    """
+    A capture defect (defects.hpp): kind, frames (first, last), action, joint, size.
+    """
+    @property
+    def action(self) -> str:
+        ...
+    @property
+    def frames(self) -> tuple[int, int]:
+        ...
+    @property
+    def joint(self) -> int:
+        ...
+    @property
+    def kind(self) -> str:
+        ...
+    @property
+    def size(self) -> float:
+        ...
+class Extreme:
+    """
+    A limb extreme or a root apex (extremes.hpp); `selected`: it became a key pose.
+    """
+    @property
+    def apex(self) -> bool:
+        ...
+    @property
+    def frame(self) -> int:
+        ...
+    @property
+    def joint(self) -> int:
+        ...
+    @property
+    def prominence(self) -> float:
+        ...
+    @property
+    def selected(self) -> bool:
+        ...
+    @property
+    def value(self) -> float:
+        ...
 class ViewAnalysis:
     """
     Per-frame pose triangles, face directions and candidate views (spec §3.2); arrays are copies.
@@ -302,6 +413,144 @@ class ViewAnalysis:
     @property
     def triangle_joints(self) -> numpy.ndarray[tuple[int, typing.Literal[3]], numpy.dtype[numpy.int32]]:
         ...
+class StageTime:
+    """
+    One stage of a conversion and the wall time it took.
+    """
+    @property
+    def seconds(self) -> float:
+        ...
+    @property
+    def stage(self) -> str:
+        ...
+class Analysis:
+    """
+    The intermediate results of a conversion (ConversionResult.analysis): read-only.
+    """
+    @property
+    def automatic_keyposes(self) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.int32]]:
+        """
+        (n,) the automatically selected valleys
+        """
+    @property
+    def candidates(self) -> list[KeyposeCandidate]:
+        ...
+    @property
+    def contacts(self) -> list[list[tuple[int, int]]]:
+        """
+        per foot (left, right): the contact spans (first, last)
+        """
+    @property
+    def defects(self) -> list[Defect]:
+        ...
+    @property
+    def extremes(self) -> list[Extreme]:
+        ...
+    @property
+    def fast(self) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.bool_]]:
+        """
+        (intervals,) fast intervals
+        """
+    @property
+    def fast_motion(self) -> list[FastMotionResult | None]:
+        """
+        per interval: the fast-motion result, None when the interval is not drawn as fast
+        """
+    @property
+    def filtered_speed(self) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.float64]]:
+        """
+        (frames,) the speed after the Gaussian filter
+        """
+    @property
+    def first_usable_frame(self) -> int:
+        ...
+    @property
+    def fixed_keyposes(self) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.int32]]:
+        """
+        (n,) the fixed key poses (first and last frame, user's)
+        """
+    @property
+    def height(self) -> float:
+        """
+        H, the character height (units)
+        """
+    @property
+    def held(self) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.bool_]]:
+        """
+        (intervals,) drawn as one held key (a seam between takes, a frozen span)
+        """
+    @property
+    def holds(self) -> list[tuple[int, int]]:
+        ...
+    @property
+    def inbetweens(self) -> list[InbetweenResult]:
+        """
+        per interval: the in-between result (MoNACA's measure of the chosen frames)
+        """
+    @property
+    def interval_ends(self) -> numpy.ndarray[tuple[int, int, typing.Literal[2]], numpy.dtype[numpy.float64]]:
+        """
+        (intervals, joints, 2) row i: interval i's end key through interval i's own camera
+        """
+    @property
+    def keyposes(self) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.int32]]:
+        """
+        (keys,) the final key poses
+        """
+    @property
+    def keyposes_kind(self) -> list[str]:
+        """
+        per key pose: valley, extreme, fixed or contact
+        """
+    @property
+    def projected(self) -> numpy.ndarray[tuple[int, int, typing.Literal[2]], numpy.dtype[numpy.float64]]:
+        """
+        (frames, joints, 2) every frame through its cut's camera, in units of H
+        """
+    @property
+    def roles(self) -> RoleMap:
+        ...
+    @property
+    def speed(self) -> numpy.ndarray[tuple[int], numpy.dtype[numpy.float64]]:
+        """
+        (frames,) the 3D speed distribution, units per second
+        """
+    @property
+    def spikes(self) -> list[tuple[int, int]]:
+        ...
+    @property
+    def stage_seconds(self) -> dict[str, float]:
+        """
+        wall time per stage name, seconds
+        """
+    @property
+    def stages(self) -> list[StageTime]:
+        """
+        the stages in the order they ran, with their wall time
+        """
+    @property
+    def takes(self) -> list[tuple[int, int]]:
+        ...
+    @property
+    def twists(self) -> numpy.ndarray[tuple[int, typing.Literal[2]], numpy.dtype[numpy.float64]]:
+        """
+        (drawings, 2) per drawing: the source frame's torso twist and the planned one, degrees
+        """
+    @property
+    def unreachable(self) -> int:
+        """
+        limb solves whose target was out of reach
+        """
+    @property
+    def weights(self) -> numpy.ndarray[tuple[int, int], numpy.dtype[numpy.float64]]:
+        """
+        (intervals, joints) Algorithm 1's joint weights W_j per interval
+        """
+    @property
+    def world(self) -> numpy.ndarray[tuple[int, int, typing.Literal[3]], numpy.dtype[numpy.float64]]:
+        """
+        (frames, joints, 3) world positions of the working motion (spikes repaired)
+        """
 def adjacent_ratio(distances: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> float:
     ...
 def analyse_views(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], roles: RoleMap, face_directions: typing.Annotated[numpy.typing.ArrayLike | None, numpy.float64, "(frames, 3)"] = None) -> ViewAnalysis:

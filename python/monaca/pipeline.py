@@ -10,14 +10,14 @@ from __future__ import annotations
 
 import copy
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Dict, Iterator, List, Mapping, Optional
 
 import numpy as np
 
 from ._typing import FloatArray
 from . import _core
-from ._core import Motion
+from ._core import Analysis, Motion
 from .errors import SettingsError
 from .schedule import Schedule
 
@@ -137,32 +137,33 @@ class ConversionResult:
             (edited) pose, so holds repeat poses and any player shows the stepping.
         drawings: one frame per drawing, in schedule order (what hosts key).
         working: the source at the working rate (120 fps by default).
-        analysis: the intermediate results (speed, candidates, contacts, projection …).
+        analysis: the intermediate results (speed, candidates, contacts, projection …), a
+            read-only :class:`monaca.Analysis` whose arrays view the core's own storage.
     """
 
     schedule: Schedule
     motion: Any
     drawings: Any
     working: Any
-    analysis: Dict[str, Any] = field(default_factory=dict)
+    analysis: Analysis
 
     def interval_projection(self, interval: int) -> FloatArray:
         """Key interval ``interval``'s 2D trajectories, ``(N + 1, J, 2)`` in units of H, as the
         in-between stage measured them: every frame through the interval's own camera. (In
-        ``analysis["projected"]`` the end key is the next interval's start, seen through the
-        next cut's camera when a cut falls there; ``analysis["interval_ends"]`` holds it.)"""
+        ``analysis.projected`` the end key is the next interval's start, seen through the
+        next cut's camera when a cut falls there; ``analysis.interval_ends`` holds it.)"""
         iv = self.schedule.intervals[interval]
         return interval_projection(self.analysis, interval, iv.start, iv.end)
 
 
-def interval_projection(analysis: Mapping[str, Any], interval: int, start: int, end: int) -> FloatArray:
+def interval_projection(analysis: Analysis, interval: int, start: int, end: int) -> FloatArray:
     """Key interval ``interval`` (source frames ``start..end``) of a conversion's ``analysis``
-    as the in-between stage measured it: ``analysis["projected"]`` over the frames, its end
-    key replaced by ``analysis["interval_ends"][interval]`` (that frame through this
+    as the in-between stage measured it: ``analysis.projected`` over the frames, its end
+    key replaced by ``analysis.interval_ends[interval]`` (that frame through this
     interval's own camera)."""
-    out = np.array(analysis["projected"][start : end + 1], dtype=np.float64)
-    ends = analysis.get("interval_ends")
-    if ends is not None and len(ends) == len(analysis["keyposes"]) - 1:
+    out = np.array(analysis.projected[start : end + 1], dtype=np.float64)
+    ends = analysis.interval_ends
+    if len(ends) == len(analysis.keyposes) - 1:
         out[-1] = ends[interval]
     return out
 
@@ -192,7 +193,7 @@ def convert(motion: Motion, settings: Optional[Settings] = None, *, source_path:
         motion=out["motion"],
         drawings=out["drawings"],
         working=out["working"],
-        analysis=dict(out["analysis"]),
+        analysis=out["analysis"],
     )
 
 

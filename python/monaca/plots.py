@@ -46,7 +46,7 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
     from matplotlib.patches import Patch
 
-    from ._core import Motion, RoleMap
+    from ._core import InbetweenResult, Motion, RoleMap
     from .pipeline import ConversionResult
     from .schedule import Cut, CutCamera, Drawing, Schedule
 
@@ -289,13 +289,13 @@ def default_interval(result: ConversionResult) -> int:
     in-betweens among those whose fastest frame lies in an inner segment (so the spacing
     can shrink toward both keys, as in Figure 2), else the one with the most in-betweens."""
     ivs = result.schedule.intervals
-    info = result.analysis.get("inbetweens", [])
+    info = result.analysis.inbetweens
 
     def inner(i: int) -> bool:
-        if i >= len(info) or "fastest_segment" not in info[i]:
+        if i >= len(info):
             return False
-        seg = int(info[i]["fastest_segment"])
-        return 0 < seg < len(info[i].get("frames", [])) - 2
+        seg = int(info[i].fastest_segment)
+        return 0 < seg < len(info[i].frames) - 2
 
     return max(range(len(ivs)), key=lambda i: (inner(i), len(ivs[i].inbetweens), -i))
 
@@ -323,17 +323,17 @@ def speed_graph(result: ConversionResult, path: PathLike, *, size: Tuple[int, in
     a = result.analysis
     s = result.schedule
     fps = float(s.source.fps)
-    height = float(a["height"])
-    speed = np.asarray(a["speed"], dtype=np.float64) / height
-    filt = np.asarray(a["filtered_speed"], dtype=np.float64) / height
+    height = float(a.height)
+    speed = np.asarray(a.speed, dtype=np.float64) / height
+    filt = np.asarray(a.filtered_speed, dtype=np.float64) / height
     n = speed.size
     frames = np.arange(n)
-    cands = a["candidates"]
-    keys = list(a["keyposes"])
-    fixed = set(a.get("fixed_keyposes", []))
-    kinds = list(a.get("keyposes_kind", [])) or ["valley"] * len(keys)
+    cands = a.candidates
+    keys = [int(k) for k in a.keyposes]
+    fixed = {int(k) for k in a.fixed_keyposes}
+    kinds = list(a.keyposes_kind) or ["valley"] * len(keys)
     extreme_keys = [k for k, kind in zip(keys, kinds) if kind == "extreme"]
-    first_usable = int(a.get("first_usable_frame", 0))
+    first_usable = int(a.first_usable_frame)
 
     fig = plt.figure(figsize=(w / dpi, h / dpi), dpi=dpi)
     grid = fig.add_gridspec(2, 1, height_ratios=[5, 1], hspace=0.2, left=0.06, right=0.985,
@@ -360,13 +360,13 @@ def speed_graph(result: ConversionResult, path: PathLike, *, size: Tuple[int, in
     off_x: List[float] = []
     off_y: List[float] = []
     for c in cands:
-        k = int(c["frame"])
+        k = int(c.frame)
         y = float(filt[k])
-        depth = float(c["strength"]) / height
-        ax.plot([k, k], [y, y + depth], color="#2ca02c" if c["selected"] else "0.6",
-                lw=2.4 if c["selected"] else 1.2, alpha=0.8, solid_capstyle="butt", zorder=2.5)
-        (sel_x if c["selected"] else off_x).append(k)
-        (sel_y if c["selected"] else off_y).append(y)
+        depth = float(c.strength) / height
+        ax.plot([k, k], [y, y + depth], color="#2ca02c" if c.selected else "0.6",
+                lw=2.4 if c.selected else 1.2, alpha=0.8, solid_capstyle="butt", zorder=2.5)
+        (sel_x if c.selected else off_x).append(k)
+        (sel_y if c.selected else off_y).append(y)
     ax.scatter(off_x, off_y, s=22, facecolor="white", edgecolor="0.45", lw=1.0, zorder=3)
     ax.scatter(sel_x, sel_y, s=30, color="#2ca02c", edgecolor="black", lw=0.6, zorder=3)
     others = [k for k in keys if k not in set(extreme_keys)]
@@ -404,7 +404,7 @@ def speed_graph(result: ConversionResult, path: PathLike, *, size: Tuple[int, in
     fig.legend(handles=handles, loc="lower center", fontsize=7.5, ncol=len(handles), frameon=False,
                bbox_to_anchor=(0.5, 0.0))
 
-    contacts = a.get("contacts", [])
+    contacts = a.contacts
     names = ["left foot", "right foot"][: len(contacts)] or ["feet"]
     for row, spans in enumerate(contacts):
         bars = [(int(f0), int(f1) - int(f0) + 1) for f0, f1 in spans]
@@ -418,7 +418,7 @@ def speed_graph(result: ConversionResult, path: PathLike, *, size: Tuple[int, in
     for k in keys:
         axc.axvline(k, color="#d62728", lw=0.8, ls="--", alpha=0.6)
 
-    n_sel = sum(bool(c["selected"]) for c in cands)
+    n_sel = sum(bool(c.selected) for c in cands)
     fig.suptitle(title or f"{_clip_name(result)}: speed distribution, {len(cands)} candidates, "
                  f"{len(keys)} key poses ({n_sel} automatic)", fontsize=11, y=0.985)
     size_px = _save(fig, path, dpi)
@@ -429,10 +429,11 @@ def speed_graph(result: ConversionResult, path: PathLike, *, size: Tuple[int, in
 # --- Figure 2 -----------------------------------------------------------------------------
 
 
-def _interval_frames(result: ConversionResult, i: int) -> Tuple[List[int], Dict[str, Any]]:
+def _interval_frames(result: ConversionResult, i: int) -> Tuple[List[int], Optional[InbetweenResult]]:
     """The chosen source frames of interval i (keys and in-betweens) and its analysis."""
     iv = result.schedule.intervals[i]
-    info = result.analysis["inbetweens"][i] if i < len(result.analysis.get("inbetweens", [])) else {}
+    ibs = result.analysis.inbetweens
+    info = ibs[i] if i < len(ibs) else None
     frames = sorted({iv.start, iv.end, *iv.inbetweens})
     return frames, info
 
@@ -456,11 +457,7 @@ def trajectory_plot(result: ConversionResult, path: PathLike, interval: Optional
     i = _interval_index(result, interval)
     iv = result.schedule.intervals[i]
     frames, info = _interval_frames(result, i)
-    roles = result.analysis.get("roles")
-    if roles is None:
-        import monaca
-
-        roles = monaca.detect_roles(result.working)
+    roles = result.analysis.roles
     names = list(joints) if joints is not None else list(MAIN_ROLES)
     idx = []
     for r in names:
@@ -470,7 +467,8 @@ def trajectory_plot(result: ConversionResult, path: PathLike, interval: Optional
             raise SettingsError(f"joints: unknown role {r!r}", "joints") from None
     seg = result.interval_projection(i)
     local = np.array(frames) - iv.start
-    kh_local = int(info.get("fastest_frame", int(np.argmax(np.linalg.norm(np.diff(seg, axis=0), axis=2).mean(axis=1))) + 1))
+    kh_local = (int(info.fastest_frame) if info is not None
+                else int(np.argmax(np.linalg.norm(np.diff(seg, axis=0), axis=2).mean(axis=1))) + 1)
     kh = iv.start + kh_local
     kind = iv.curve
 
@@ -517,8 +515,8 @@ def trajectory_plot(result: ConversionResult, path: PathLike, interval: Optional
     ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=3, fontsize=8,
               frameon=False)
     flags = ""
-    if info:
-        flags = f", C1 {'ok' if info.get('c1') else 'broken'}, C2 {'ok' if info.get('c2') else 'broken'}"
+    if info is not None:
+        flags = f", C1 {'ok' if info.c1 else 'broken'}, C2 {'ok' if info.c2 else 'broken'}"
     ax.set_title(title or f"{_clip_name(result)}: interval {i} (frames {iv.start}-{iv.end}), "
                  f"{len(iv.inbetweens)} in-betweens, {iv.spacing}{' (fast)' if iv.fast else ''}{flags}",
                  fontsize=10)
@@ -556,7 +554,7 @@ def spacing_chart(result: ConversionResult, path: PathLike, interval: Optional[i
     iv = result.schedule.intervals[i]
     frames, info = _interval_frames(result, i)
     local = [f - iv.start for f in frames]
-    dist = list(info.get("distances", []))
+    dist = [float(x) for x in info.distances] if info is not None else []
     if len(dist) != len(frames) - 1:
         from .partition import segment_distances, fastest_frame
 
@@ -564,7 +562,7 @@ def spacing_chart(result: ConversionResult, path: PathLike, interval: Optional[i
         dist = list(segment_distances(seg, local, iv.curve))
         kh = int(fastest_frame(seg))
     else:
-        kh = int(info.get("fastest_frame", 1))
+        kh = int(info.fastest_frame) if info is not None else 1
     d = np.asarray(dist, dtype=np.float64)
     m = d.size
     fast_seg = int(next((s for s in range(m) if local[s] < kh <= local[s + 1]), int(np.argmax(d)) if m else 0))
@@ -679,7 +677,7 @@ def contact_sheet(results: Results, path: PathLike, *, columns: int = 20, cell: 
     if cw_px < 16 or ch_px < 24:
         raise SettingsError(f"cell: expected at least 16x24 pixels, got {cw_px}x{ch_px}", "cell")
     base = rows[0][1]
-    stick = stick_figure(base.working, base.analysis.get("roles"))
+    stick = stick_figure(base.working, base.analysis.roles)
     floor = floor_height(base.working)
 
     # per row: drawings, 2D poses (units of H) relative to (hips x, floor y), ghosts

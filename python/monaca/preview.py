@@ -208,7 +208,7 @@ def build_panels(results: Sequence[Tuple[str, ConversionResult]], *, original: b
     if not results:
         raise SettingsError("results: nothing to preview", "results")
     base = results[0][1]
-    stick = plots.stick_figure(base.working, roles if roles is not None else base.analysis.get("roles"))
+    stick = plots.stick_figure(base.working, roles if roles is not None else base.analysis.roles)
     floor = plots.floor_height(base.working)
     n_out = max(r.schedule.num_out_frames for _, r in results)
     panels: List[Panel] = []

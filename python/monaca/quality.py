@@ -66,7 +66,7 @@ normalization, no weights), so it rates every method alike. ``jumps`` holds each
 largest ratio (``None`` where not rated).
 
 **Fast spans and the share of drawings in them** (``fast_share``, ``fast_time_share``): a
-source frame is fast when its 3D speed (``analysis["speed"]``, units per second) is at least
+source frame is fast when its 3D speed (``analysis.speed``, units per second) is at least
 ``fast.threshold`` × the clip's peak speed and at least ``fast.min_speed`` × H per second —
 the rule by which the pipeline calls an interval fast, applied per frame, with the
 schedule's own settings. ``fast_share`` = drawings (every role) whose source frame is fast /
@@ -86,7 +86,6 @@ from typing import TYPE_CHECKING, Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from . import _core
 from ._typing import ArrayLike, BoolArray
 from .baselines import roberts_selection_error
 from .pipeline import interval_projection
@@ -279,8 +278,8 @@ def quality(result: ConversionResult, schedule: Optional[Schedule] = None, *, fa
     """
     sch = schedule if schedule is not None else result.schedule
     an = result.analysis
-    H = float(an["height"])
-    projected = np.asarray(an["projected"], dtype=np.float64)
+    H = float(an.height)
+    projected = np.asarray(an.projected, dtype=np.float64)
     first = int(sch.source.first_frame)
     keys = [int(k) for k in sch.keyposes]
     ivs = sch.intervals
@@ -292,11 +291,12 @@ def quality(result: ConversionResult, schedule: Optional[Schedule] = None, *, fa
     spacing_frames = [[iv.start, iv.end, *iv.inbetweens] for iv in ivs]
 
     # Joint weights and k_h as the pipeline used them.
-    weights = an.get("weights")
-    if weights is None or len(weights) != K:
+    if len(an.weights) == K:
+        weights = list(an.weights)
+    else:  # a schedule other than the conversion's own
         ent, mean = joint_weighting(projected[first:], [k - first for k in keys])
         weights = [joint_weights(interval_projection(an, i, iv.start, iv.end), ent, mean) for i, iv in enumerate(ivs)]
-    ib = an.get("inbetweens") or []
+    ib = an.inbetweens
     left_out = [bool(iv.fast) for iv in ivs] if fast_intervals is None else [bool(f) for f in fast_intervals]
     if len(left_out) != K:
         raise ValueError(f"fast_intervals: {len(left_out)} flags for {K} key intervals")
@@ -306,8 +306,7 @@ def quality(result: ConversionResult, schedule: Optional[Schedule] = None, *, fa
     c2s: List[Optional[bool]] = []
     jumps: List[Optional[float]] = []
     J = projected.shape[1]
-    role_map = an.get("roles")
-    roles = role_map.as_dict() if isinstance(role_map, _core.RoleMap) else dict(role_map or {})
+    roles = an.roles.as_dict()
     from .plots import MAIN_ROLES
 
     main = sorted({int(roles[r]) for r in MAIN_ROLES if r in roles}) or list(range(J))
@@ -318,7 +317,7 @@ def quality(result: ConversionResult, schedule: Optional[Schedule] = None, *, fa
         curve_err.append(rebuild_error(src, local, iv.curve))
         lengths.append(src.shape[0] * J)
         if iv.inbetweens and not left_out[i]:
-            kh = int(ib[i]["fastest_frame"]) if i < len(ib) else fastest_frame(src)
+            kh = int(ib[i].fastest_frame) if i < len(ib) else fastest_frame(src)
             w = np.asarray(weights[i], dtype=np.float64)
             c1, c2 = interval_spacing(src, _local(spacing_frames[i], iv.start, iv.end), kh, iv.curve,
                                       w if w.size == J else None)
@@ -337,7 +336,7 @@ def quality(result: ConversionResult, schedule: Optional[Schedule] = None, *, fa
     fs = sch.settings.get("fast", {}) if isinstance(sch.settings, dict) else {}
     thr = float(fast_threshold if fast_threshold is not None else fs.get("threshold", 0.75))
     vmin = float(fast_min_speed if fast_min_speed is not None else fs.get("min_speed", 1.5))
-    fast = fast_frames(an["speed"], H, thr, vmin, first)
+    fast = fast_frames(an.speed, H, thr, vmin, first)
     usable = max(1, len(fast) - first)
     n_draw = len(sch.drawings)
     in_fast = sum(1 for d in sch.drawings if 0 <= d.source_frame < len(fast) and fast[d.source_frame])

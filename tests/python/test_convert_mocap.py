@@ -151,18 +151,18 @@ def test_inbetweens_meet_the_spacing_conditions(mocap_clip: Path, koma: int) -> 
     ratio = float(result.schedule.settings["inbetweens"]["max_adjacent_ratio"])
     spaced = relaxed = 0
     for i, iv in enumerate(result.schedule.intervals):
-        rec = result.analysis["inbetweens"][i]
+        rec = result.analysis.inbetweens[i]
         where = f"{mocap_clip.name} koma {koma} interval {i} [{iv.start}, {iv.end}]"
         assert iv.relaxation in P.RELAXATIONS, where
         assert (iv.relaxation == "none") == (len(iv.inbetweens) == iv.requested), where
         relaxed += iv.relaxation != "none"
         if iv.inbetweens and not iv.fast:
             spaced += 1
-            assert rec["c1"] and rec["c2"] and rec["ratio_ok"], where
+            assert rec.c1 and rec.c2 and rec.ratio_ok, where
             assert q.c1[i] and q.c2[i], where
             src = result.interval_projection(i)
             D = P.segment_distances(src, [0, *(f - iv.start for f in iv.inbetweens), iv.end - iv.start], iv.curve,
-                                    np.asarray(result.analysis["weights"][i]))
+                                    np.asarray(result.analysis.weights[i]))
             assert P.adjacent_ratio(D) <= ratio * (1 + 1e-9), where
     assert spaced == q.spaced_intervals
     assert relaxed <= 0.02 * max(1, spaced)

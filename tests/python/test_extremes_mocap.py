@@ -79,7 +79,7 @@ def test_synthetic_throw_and_jump_apex_are_extreme_keys() -> None:
     roles = monaca.detect_roles(m)
     span = {name: (a, b) for a, b, name in TIMELINE}
     keys = dict(zip(s.keyposes, s.keyposes_kind))
-    assert list(r.analysis["keyposes_kind"]) == list(s.keyposes_kind)
+    assert list(r.analysis.keyposes_kind) == list(s.keyposes_kind)
 
     def extreme_key_near(frame: float) -> int:
         near = [k for k, kind in keys.items() if kind == "extreme" and abs(k - frame) <= TOLERANCE_S * fps]
@@ -117,7 +117,7 @@ def test_extremes_off_leaves_valley_keys_only() -> None:
 def test_contact_keys_are_foot_landings() -> None:
     _, r = synthetic(keyposes__contact_keys=True)
     s = r.schedule
-    landings = {span[0] for side in r.analysis["contacts"] for span in side}
+    landings = {span[0] for side in r.analysis.contacts for span in side}
     contact = [k for k, kind in zip(s.keyposes, s.keyposes_kind) if kind == "contact"]
     assert contact and set(contact) <= landings
 
@@ -173,7 +173,7 @@ def test_interior_keys_sit_in_a_valley_or_at_an_extreme(mocap_clip: Path) -> Non
         d = np.linalg.norm(P[first:, roles[limb]] - P[first:, roles["hips"]], axis=1) / H
         peaks += list(find_peaks(d, prominence=0.15)[0] + first)
     peaks += list(find_peaks(P[first:, roles["hips"], 1] / H, prominence=0.03)[0] + first)
-    fs = np.asarray(r.analysis["filtered_speed"])
+    fs = np.asarray(r.analysis.filtered_speed)
     ends = {f for t in s.takes for f in t}
     for k, kind in zip(s.keyposes, s.keyposes_kind):
         if k in ends:

@@ -57,17 +57,17 @@ def test_the_interval_is_detected_as_fast(converted) -> None:
 def test_omission_satisfies_eq3(converted) -> None:
     _, r = converted
     (iv,) = r.schedule.intervals
-    fm = r.analysis["fast_motion"][0]
+    fm = r.analysis.fast_motion[0]
     frames = [0] + [f - iv.start for f in iv.inbetweens] + [iv.end - iv.start]
-    assert fm["frames"] == frames
+    assert fm is not None and list(fm.frames) == frames
     sub = r.interval_projection(0)
-    D = segment_distances(sub, frames, iv.curve, r.analysis["weights"][0])
+    D = segment_distances(sub, frames, iv.curve, r.analysis.weights[0])
     assert D.sum() == pytest.approx(1.0)
     a, b = iv.omitted
     h = frames.index(a - iv.start)
     assert frames[h + 1] == b - iv.start  # the omitted span is one segment
     assert D[h] > 0.6, D  # Eq. (3): d_max / sum d > thr_h
-    assert D[h] == pytest.approx(fm["omitted_share"], rel=1e-9)
+    assert D[h] == pytest.approx(fm.omitted_share, rel=1e-9)
     # It covers the whip: the frame of peak arm speed is inside the span.
     P = r.working.world_positions()
     hand = list(r.working.joint_names).index("RightHand")
@@ -90,7 +90,7 @@ def test_drawings_decelerate_into_and_out_of_the_span(converted) -> None:
     (iv,) = r.schedule.intervals
     frames = [0] + [f - iv.start for f in iv.inbetweens] + [iv.end - iv.start]
     sub = r.interval_projection(0)
-    D = segment_distances(sub, frames, iv.curve, r.analysis["weights"][0])
+    D = segment_distances(sub, frames, iv.curve, r.analysis.weights[0])
     h = frames.index(iv.omitted[0] - iv.start)
     before, after = D[:h], D[h + 1 :]
     assert len(before) >= 2 and len(after) >= 2, (before, after)

@@ -38,7 +38,7 @@ def _cut_of_interval(result) -> list:
 def test_interval_seen_through_its_own_camera(mocap_clip: Path) -> None:
     r = _converted(str(mocap_clip))
     world = np.asarray(r.working.world_positions(), dtype=np.float64)
-    H = float(r.analysis["height"])
+    H = float(r.analysis.height)
     cuts = _cut_of_interval(r)
     boundaries = 0
     for i, iv in enumerate(r.schedule.intervals):
@@ -51,12 +51,12 @@ def test_interval_seen_through_its_own_camera(mocap_clip: Path) -> None:
             boundaries += 1
             # `projected` keeps the next interval's view of the shared key.
             nxt = V.project(world[iv.end : iv.end + 1], r.schedule.cuts[cuts[i + 1]].camera.__dict__, H)[0]
-            np.testing.assert_allclose(r.analysis["projected"][iv.end], nxt, rtol=0, atol=1e-12, err_msg=where)
-        ib = r.analysis["inbetweens"][i]
+            np.testing.assert_allclose(r.analysis.projected[iv.end], nxt, rtol=0, atol=1e-12, err_msg=where)
+        ib = r.analysis.inbetweens[i]
         if iv.inbetweens and not iv.fast and iv.end - iv.start >= 2:
             frames = [0] + [f - iv.start for f in iv.inbetweens] + [iv.end - iv.start]
-            D = segment_distances(got, frames, iv.curve, r.analysis["weights"][i])
-            np.testing.assert_allclose(D, ib["distances"], rtol=1e-12, atol=1e-15, err_msg=where)
+            D = segment_distances(got, frames, iv.curve, r.analysis.weights[i])
+            np.testing.assert_allclose(D, ib.distances, rtol=1e-12, atol=1e-15, err_msg=where)
     if len(r.schedule.cuts) > 1:
         assert boundaries == len(r.schedule.cuts) - 1
 
@@ -65,10 +65,10 @@ def test_quality_sees_what_the_pipeline_saw(mocap_clip: Path) -> None:
     r = _converted(str(mocap_clip))
     q = quality.quality(r)
     for i, iv in enumerate(r.schedule.intervals):
-        ib = r.analysis["inbetweens"][i]
+        ib = r.analysis.inbetweens[i]
         if not iv.inbetweens or iv.fast or iv.end - iv.start < 2:
             continue
-        assert q.c1[i] == bool(ib["c1"]) and q.c2[i] == bool(ib["c2"]), f"{mocap_clip.name} interval {i}"
+        assert q.c1[i] == bool(ib.c1) and q.c2[i] == bool(ib.c2), f"{mocap_clip.name} interval {i}"
 
 
 @pytest.mark.parametrize("clip", ["cmu/cgspeed_mb/05_13.bvh"])

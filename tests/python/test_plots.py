@@ -54,9 +54,9 @@ def test_speed_graph(result, tmp_path: Path) -> None:
     assert info["size"] == (1000, 450)
     px = assert_png(tmp_path / "speed.png", (1000, 450))
     assert info["keyposes"] == list(result.schedule.keyposes)
-    assert info["candidates"] == len(result.analysis["candidates"])
-    assert info["selected"] == sum(c["selected"] for c in result.analysis["candidates"])
-    assert info["contacts"] == [list(map(tuple, c)) for c in result.analysis["contacts"]]
+    assert info["candidates"] == len(result.analysis.candidates)
+    assert info["selected"] == sum(c.selected for c in result.analysis.candidates)
+    assert info["contacts"] == [list(map(tuple, c)) for c in result.analysis.contacts]
     assert colour_pixels(px, (214, 39, 40)) > 200  # the key pose lines and diamonds (red)
     assert colour_pixels(px, (31, 78, 156), 30) > 200  # the filtered speed (blue)
     # The extreme keys (the synthetic clip's throw and jump top, issue 20) as magenta stars.
@@ -70,11 +70,11 @@ def test_trajectory_plot_is_figure_2_of_an_inner_interval(result, tmp_path: Path
     assert_png(tmp_path / "traj.png", (900, 800))
     i = info["interval"]
     iv = result.schedule.intervals[i]
-    ana = result.analysis["inbetweens"][i]
+    ana = result.analysis.inbetweens[i]
     assert info["frames"] == sorted({iv.start, iv.end, *iv.inbetweens})
-    assert info["fastest_frame"] == iv.start + ana["fastest_frame"]
+    assert info["fastest_frame"] == iv.start + ana.fastest_frame
     # the default is an interval whose fastest segment is an inner one (Figure 2's case)
-    assert 0 < ana["fastest_segment"] < len(ana["frames"]) - 2
+    assert 0 < ana.fastest_segment < len(ana.frames) - 2
     assert set(info["joints"]) == set(plots.MAIN_ROLES)
 
 
@@ -93,12 +93,12 @@ def test_spacing_chart_shows_tsume(result, tmp_path: Path) -> None:
     info = plots.spacing_chart(result, tmp_path / "spacing.png")
     px = assert_png(tmp_path / "spacing.png", (1000, 600))
     i = info["interval"]
-    ana = result.analysis["inbetweens"][i]
-    assert np.allclose(info["distances"], ana["distances"])
-    assert info["fastest_segment"] == ana["fastest_segment"]
-    assert info["c1"] == ana["c1"] and info["c2"] == ana["c2"]
+    ana = result.analysis.inbetweens[i]
+    assert np.allclose(info["distances"], ana.distances)
+    assert info["fastest_segment"] == ana.fastest_segment
+    assert info["c1"] == ana.c1 and info["c2"] == ana.c2
     assert info["c1"] and info["c2"]  # MoNACA's guarantee, restated by the chart
-    assert info["ratio_ok"] and info["adjacent_ratio"] == pytest.approx(ana["adjacent_ratio"])
+    assert info["ratio_ok"] and info["adjacent_ratio"] == pytest.approx(ana.adjacent_ratio)
     assert colour_pixels(px, (255, 127, 14), 20) > 100  # the fastest segment's bar (orange)
 
 

@@ -162,7 +162,7 @@ def test_every_frame_drawn_gives_zero_reconstruction_error(clip):
 
 def test_monaca_spacing_rate_is_one_when_every_interval_meets_c1_c2(conversions):
     r = conversions["monaca"]
-    flags = [(d["c1"], d["c2"]) for d in r.analysis["inbetweens"]]
+    flags = [(d.c1, d.c2) for d in r.analysis.inbetweens]
     assert all(c1 and c2 for c1, c2 in flags), "the synthetic clip's intervals should all meet C1/C2"
     q = Q.quality(r)
     assert q.c1_rate == 1.0 and q.c2_rate == 1.0 and q.spacing_rate == 1.0
@@ -248,5 +248,5 @@ def test_rebuilt_error_is_the_automatic_counts_own_error(conversions):
     # Per interval, dtw_curve is the DTW error MoNACA's automatic count stopped on.
     r = conversions["monaca"]
     q = Q.quality(r)
-    for e, d in zip(q.dtw_curve_per_interval, r.analysis["inbetweens"]):
-        assert e == pytest.approx(d["dtw_error"], rel=1e-9, abs=1e-15)
+    for e, d in zip(q.dtw_curve_per_interval, r.analysis.inbetweens):
+        assert e == pytest.approx(d.dtw_error, rel=1e-9, abs=1e-15)

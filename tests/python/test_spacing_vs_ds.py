@@ -41,7 +41,7 @@ def _pair(path: str):
 
 
 def _main_joints(result) -> List[int]:
-    roles = result.analysis["roles"].as_dict()
+    roles = result.analysis.roles.as_dict()
     return sorted({int(roles[name]) for name in MAIN_ROLES if name in roles})
 
 

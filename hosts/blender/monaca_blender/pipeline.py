@@ -153,8 +153,8 @@ def keyposes(monaca, motion, settings_json: Mapping[str, Any],
         r = convert(monaca, motion, sj)
         a, s = r.analysis, r.schedule
         notice = "; ".join(n for n in s.notices if "T-pose" in n or "capture defects" in n)
-        return KeyposeStep([int(f) for f in s.keyposes], [float(v) for v in a["speed"]],
-                           [float(v) for v in a["filtered_speed"]], float(s.source.fps), notice,
+        return KeyposeStep([int(f) for f in s.keyposes], [float(v) for v in a.speed],
+                           [float(v) for v in a.filtered_speed], float(s.source.fps), notice,
                            [str(k) for k in s.keyposes_kind],
                            [{"kind": d.kind, "frames": tuple(d.frames), "action": d.action} for d in s.defects],
                            [tuple(t) for t in s.takes])
