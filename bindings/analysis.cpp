@@ -3,6 +3,7 @@
 // plain dicts of the C++ field names, so the Python dataclasses in monaca/analysis.py take
 // their defaults from the C++ structs (one source of truth) and an unknown key is an error.
 #include "bindings.hpp"
+#include "repr.hpp"
 #include "settings_dict.hpp"
 
 #include "monaca/contacts.hpp"
@@ -130,7 +131,8 @@ void bind_analysis(py::module_& m) {
         .def_readonly("strength", &KeyposeCandidate::strength)
         .def_readonly("relative_strength", &KeyposeCandidate::relative_strength)
         .def_readonly("rank", &KeyposeCandidate::rank)
-        .def_readonly("selected", &KeyposeCandidate::selected);
+        .def_readonly("selected", &KeyposeCandidate::selected)
+        .def("__repr__", monaca_py::fields_repr({"frame", "strength", "relative_strength", "rank", "selected"}));
     m.def("keypose_settings_defaults", [] { return keypose_dict(KeyposeSettings{}); });
     m.def("contact_settings_defaults", [] { return contact_dict(ContactSettings{}); });
     m.def(

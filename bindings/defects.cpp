@@ -2,6 +2,7 @@
 // algorithms are in cpp/src/defects.cpp and extremes.cpp. Settings cross as dicts of the C++
 // field names with the defaults exposed, as in analysis.cpp.
 #include "bindings.hpp"
+#include "repr.hpp"
 #include "settings_dict.hpp"
 
 #include "monaca/defects.hpp"
@@ -87,14 +88,16 @@ void bind_defects(py::module_& m) {
         .def_property_readonly("frames", [](const Defect& d) { return std::make_pair(d.frames.first, d.frames.last); })
         .def_property_readonly("action", [](const Defect& d) { return std::string(to_string(d.action)); })
         .def_readonly("joint", &Defect::joint)
-        .def_readonly("size", &Defect::size);
+        .def_readonly("size", &Defect::size)
+        .def("__repr__", monaca_py::fields_repr({"kind", "frames", "action", "joint", "size"}));
     py::class_<Extreme>(m, "Extreme", "A limb extreme or a root apex (extremes.hpp); `selected`: it became a key pose.")
         .def_readonly("frame", &Extreme::frame)
         .def_readonly("joint", &Extreme::joint)
         .def_readonly("apex", &Extreme::apex)
         .def_readonly("prominence", &Extreme::prominence)
         .def_readonly("value", &Extreme::value)
-        .def_readonly("selected", &Extreme::selected);
+        .def_readonly("selected", &Extreme::selected)
+        .def("__repr__", monaca_py::fields_repr({"frame", "joint", "apex", "prominence", "value", "selected"}));
     m.def("defect_settings_defaults", &defect_defaults);
     m.def("extreme_settings_defaults", &extreme_defaults);
     m.def(

@@ -2,6 +2,7 @@
 // cpp/src/distance.cpp (Algorithm 1), partition.cpp and placement.cpp (the solver) and
 // inbetween_count.cpp (the automatic count). Positions cross as (frames, joints, 2) float64 arrays.
 #include "bindings.hpp"
+#include "repr.hpp"
 
 #include "monaca/distance.hpp"
 #include "monaca/fast_motion.hpp"
@@ -103,7 +104,9 @@ void bind_partition(py::module_& m) {
         .def_readonly("conditions", &FastMotionResult::conditions)
         .def_readonly("applied", &FastMotionResult::applied)
         .def_readonly("passes", &FastMotionResult::passes)
-        .def_readonly("margin", &FastMotionResult::margin);
+        .def_readonly("margin", &FastMotionResult::margin)
+        .def("__repr__", monaca_py::fields_repr({"frames", "omitted", "obake", "omitted_share", "count", "requested",
+                                                 "relaxation", "conditions", "applied"}));
 
     m.def("joint_entropy", [](const monaca_py::Positions2DArg& clip) {
         const Positions2D p = positions(clip, "clip");

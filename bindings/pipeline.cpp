@@ -2,6 +2,7 @@
 // one validator: parse_settings); results come back as the schedule's JSON text, the
 // two motions, and the intermediate analysis as a read-only Analysis (moved, not copied).
 #include "bindings.hpp"
+#include "repr.hpp"
 
 #include "monaca/pipeline.hpp"
 
@@ -72,7 +73,8 @@ Array<double, 0, 0> rows(const std::vector<std::vector<double>>& v, std::size_t 
 void bind_analysis_class(py::module_& m) {
     py::class_<StageTime>(m, "StageTime", "One stage of a conversion and the wall time it took.")
         .def_readonly("stage", &StageTime::stage)
-        .def_readonly("seconds", &StageTime::seconds);
+        .def_readonly("seconds", &StageTime::seconds)
+        .def("__repr__", monaca_py::fields_repr({"stage", "seconds"}));
 
     // Read-only: a conversion's own result, moved here once. Arrays are read-only numpy views
     // of its storage (each keeps the Analysis alive) where the C++ field is a flat array of

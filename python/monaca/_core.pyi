@@ -284,6 +284,8 @@ class FastMotionResult:
     """
     One fast interval's drawings (fast_motion.hpp); frames are local to the interval.
     """
+    def __repr__(self) -> str:
+        ...
     @property
     def applied(self) -> bool:
         ...
@@ -335,6 +337,8 @@ class KeyposeCandidate:
     """
     A speed valley considered as a key pose (keyposes.hpp).
     """
+    def __repr__(self) -> str:
+        ...
     @property
     def frame(self) -> int:
         ...
@@ -354,6 +358,8 @@ class Defect:
     """
     A capture defect (defects.hpp): kind, frames (first, last), action, joint, size.
     """
+    def __repr__(self) -> str:
+        ...
     @property
     def action(self) -> str:
         ...
@@ -373,6 +379,8 @@ class Extreme:
     """
     A limb extreme or a root apex (extremes.hpp); `selected`: it became a key pose.
     """
+    def __repr__(self) -> str:
+        ...
     @property
     def apex(self) -> bool:
         ...
@@ -417,6 +425,8 @@ class StageTime:
     """
     One stage of a conversion and the wall time it took.
     """
+    def __repr__(self) -> str:
+        ...
     @property
     def seconds(self) -> float:
         ...

@@ -115,6 +115,7 @@ def test_scalars_and_lists(result: monaca.ConversionResult) -> None:
     (d,) = an.defects
     assert (d.kind, d.frames, d.action) == ("spike", (SPIKE, SPIKE), "repaired")
     assert isinstance(d.joint, int) and isinstance(d.size, float)
+    assert repr(d).startswith(f"Defect(kind='spike', frames=({SPIKE}, {SPIKE}), action='repaired', joint=")
     assert an.spikes == [(SPIKE, SPIKE)] and an.takes == [(0, sizes["frames"] - 1)] and an.holds == []
     # The same as the schedule writes.
     assert list(an.keyposes) == list(s.keyposes) and an.keyposes_kind == list(s.keyposes_kind)
