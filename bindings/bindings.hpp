@@ -1,9 +1,7 @@
 // Shared helpers of the binding files: numpy <-> FrameJointArray conversions, written once.
 #pragma once
 
-#include "monaca/defects.hpp"
 #include "monaca/error.hpp"
-#include "monaca/extremes.hpp"
 #include "monaca/types.hpp"
 
 #include "stub_types.hpp"
@@ -173,11 +171,5 @@ FramesJointsArg<Arr> frames_joints_arg(const py::handle& obj, int k, const char*
     out.copy_ = frames_joints_from_numpy<Arr>(obj, k, what);
     return out;
 }
-
-// Capture defects and extremes as Python dicts (bindings/defects.cpp), shared with the
-// conversion's analysis (bindings/pipeline.cpp).
-py::dict defect_dict(const monaca::Defect& d);
-py::dict extreme_dict(const monaca::Extreme& e);
-py::list ranges(const std::vector<monaca::FrameRange>& v);
 
 }  // namespace monaca_py

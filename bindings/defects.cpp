@@ -1,4 +1,5 @@
-// Capture defects and extremes (spec §3.1, issues 16 and 20): dicts in, dicts out; the
+// Capture defects and extremes (spec §3.1, issues 16 and 20): the detectors take and return
+// dicts (Defect and Extreme are also bound, read-only, for a conversion's analysis); the
 // algorithms are in cpp/src/defects.cpp and extremes.cpp. Settings cross as dicts of the C++
 // field names with the defaults exposed, as in analysis.cpp.
 #include "bindings.hpp"
@@ -15,8 +16,10 @@
 namespace py = pybind11;
 using namespace monaca;
 
-namespace monaca_py {
+namespace {
 
+// The standalone detectors' results as dicts (monaca/defects.py and extremes.py make their
+// dataclasses from them); a conversion's analysis holds the bound classes instead.
 py::dict defect_dict(const Defect& d) {
     monaca_py::AnyDict o;
     o["kind"] = std::string(to_string(d.kind));
@@ -56,10 +59,6 @@ monaca_py::AnyDict report_dict(const DefectReport& r) {
     return d;
 }
 
-}  // namespace monaca_py
-
-namespace {
-
 using monaca_py::copy_of;
 using monaca_py::reject_rest;
 using monaca_py::take;
@@ -76,7 +75,7 @@ monaca_py::AnyDict extreme_defaults() { return monaca_py::struct_dict(ExtremeSet
 
 monaca_py::DictList extreme_list(const std::vector<Extreme>& v) {
     monaca_py::DictList out;
-    for (const Extreme& e : v) out.append(monaca_py::extreme_dict(e));
+    for (const Extreme& e : v) out.append(extreme_dict(e));
     return out;
 }
 
@@ -112,7 +111,7 @@ void bind_defects(py::module_& m) {
                 py::gil_scoped_release release;
                 r = detect_defects(motion, p, height, s, first_frame);
             }
-            return monaca_py::report_dict(r);
+            return report_dict(r);
         },
         py::arg("motion"), py::arg("world"), py::arg("height"), py::arg("settings") = py::dict(),
         py::arg("first_frame") = 0);
