@@ -1,20 +1,25 @@
-// Capture defects and extremes (spec §3.1, issues 16 and 20): dicts in, dicts out; the
+// Capture defects and extremes (spec §3.1, issues 16 and 20): the detectors take and return
+// dicts (Defect and Extreme are also bound, read-only, for a conversion's analysis); the
 // algorithms are in cpp/src/defects.cpp and extremes.cpp. Settings cross as dicts of the C++
 // field names with the defaults exposed, as in analysis.cpp.
 #include "bindings.hpp"
+#include "repr.hpp"
 #include "settings_dict.hpp"
 
 #include "monaca/defects.hpp"
 #include "monaca/extremes.hpp"
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace py = pybind11;
 using namespace monaca;
 
-namespace monaca_py {
+namespace {
 
+// The standalone detectors' results as dicts (monaca/defects.py and extremes.py make their
+// dataclasses from them); a conversion's analysis holds the bound classes instead.
 py::dict defect_dict(const Defect& d) {
     monaca_py::AnyDict o;
     o["kind"] = std::string(to_string(d.kind));
@@ -54,10 +59,6 @@ monaca_py::AnyDict report_dict(const DefectReport& r) {
     return d;
 }
 
-}  // namespace monaca_py
-
-namespace {
-
 using monaca_py::copy_of;
 using monaca_py::reject_rest;
 using monaca_py::take;
@@ -74,13 +75,28 @@ monaca_py::AnyDict extreme_defaults() { return monaca_py::struct_dict(ExtremeSet
 
 monaca_py::DictList extreme_list(const std::vector<Extreme>& v) {
     monaca_py::DictList out;
-    for (const Extreme& e : v) out.append(monaca_py::extreme_dict(e));
+    for (const Extreme& e : v) out.append(extreme_dict(e));
     return out;
 }
 
 }  // namespace
 
 void bind_defects(py::module_& m) {
+    py::class_<Defect>(m, "Defect", "A capture defect (defects.hpp): kind, frames (first, last), action, joint, size.")
+        .def_property_readonly("kind", [](const Defect& d) { return std::string(to_string(d.kind)); })
+        .def_property_readonly("frames", [](const Defect& d) { return std::make_pair(d.frames.first, d.frames.last); })
+        .def_property_readonly("action", [](const Defect& d) { return std::string(to_string(d.action)); })
+        .def_readonly("joint", &Defect::joint)
+        .def_readonly("size", &Defect::size)
+        .def("__repr__", monaca_py::fields_repr({"kind", "frames", "action", "joint", "size"}));
+    py::class_<Extreme>(m, "Extreme", "A limb extreme or a root apex (extremes.hpp); `selected`: it became a key pose.")
+        .def_readonly("frame", &Extreme::frame)
+        .def_readonly("joint", &Extreme::joint)
+        .def_readonly("apex", &Extreme::apex)
+        .def_readonly("prominence", &Extreme::prominence)
+        .def_readonly("value", &Extreme::value)
+        .def_readonly("selected", &Extreme::selected)
+        .def("__repr__", monaca_py::fields_repr({"frame", "joint", "apex", "prominence", "value", "selected"}));
     m.def("defect_settings_defaults", &defect_defaults);
     m.def("extreme_settings_defaults", &extreme_defaults);
     m.def(
@@ -95,7 +111,7 @@ void bind_defects(py::module_& m) {
                 py::gil_scoped_release release;
                 r = detect_defects(motion, p, height, s, first_frame);
             }
-            return monaca_py::report_dict(r);
+            return report_dict(r);
         },
         py::arg("motion"), py::arg("world"), py::arg("height"), py::arg("settings") = py::dict(),
         py::arg("first_frame") = 0);
