@@ -15,6 +15,17 @@ step() {
 trap 'if [ ${#timings[@]} -gt 0 ]; then echo "test.sh: time per step"; printf "  %s\n" "${timings[@]}"; fi' EXIT
 
 step setup bash scripts/setup.sh --test
+# The Blender venvs (bpy 5.3.1 and 4.2: hundreds of MB each to fetch and unpack) are set up
+# while the core is type-checked, built and tested; "Blender … venv" below waits for them.
+mkdir -p build
+bash scripts/test_blender53.sh --setup >build/blender53-setup.log 2>&1 &
+venv53=$!
+bash scripts/test_blender42.sh --setup >build/blender42-setup.log 2>&1 &
+venv42=$!
+trap 'kill $venv53 $venv42 2>/dev/null || true' INT TERM
+venv_ready() {
+  wait "$1" || { cat "$2"; echo "test.sh: setting up the venv failed (log: $2)" >&2; return 1; }
+}
 # The core's sources compile alike for the package (cp311 above, cp313 below) and the C++
 # tests: ccache (installed by setup.sh --test) compiles them once.
 if command -v ccache >/dev/null 2>&1; then
@@ -40,7 +51,7 @@ fi
 # One extension zip for every Blender (issue 17): a cp311 wheel (Blender 4.2-5.0) and a cp313
 # wheel (5.1-5.3, built in the 5.3.1 venv), manylinux-repaired; each Blender run installs it,
 # and the 4.2 and 5.3 venvs test the same two wheels (MONACA_WHEEL_DIR), built once.
-step "Blender 5.3 venv" bash scripts/test_blender53.sh --setup
+step "Blender 5.3 venv" venv_ready $venv53 build/blender53-setup.log
 .venv/bin/python -m pip install -q --disable-pip-version-check auditwheel patchelf wheel
 step "extension zip" .venv/bin/python hosts/blender/build_extension.py --python .venv/bin/python \
   --python .venv-blender53/bin/python --output-dir build/extension
@@ -50,9 +61,11 @@ MONACA_WHEEL_DIR="$PWD/build/blender-wheels"
 export MONACA_WHEEL_DIR
 
 # The Blender oracle must run, not be skipped, wherever this script runs (CI included). Two
-# workers (pytest-xdist): the tests are independent, and most of them are CPU-bound.
-MONACA_REQUIRE_BLENDER=1 step pytest .venv/bin/python -m pytest -n 2 "$@"
+# workers (pytest-xdist): the tests are independent, and most of them are CPU-bound. The 20
+# slowest are listed, for the CI budget.
+MONACA_REQUIRE_BLENDER=1 step pytest .venv/bin/python -m pytest -n 2 --durations=20 "$@"
 # The add-on and the FK oracle under Blender 4.2 LTS as well (its own venv: bpy pins numpy).
+step "Blender 4.2 venv" venv_ready $venv42 build/blender42-setup.log
 step "Blender 4.2" bash scripts/test_blender42.sh
 # The add-on under Blender 5.3.1 (Python 3.13, its own venv).
 step "Blender 5.3" bash scripts/test_blender53.sh
