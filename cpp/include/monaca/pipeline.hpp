@@ -1,6 +1,7 @@
 // The whole conversion as one call (spec §1): motion + settings -> schedule + converted
 // motion. Game tools and the Python package call the same function; every stage it runs is
-// also callable alone from its own header.
+// also callable alone from its own header, and the stages as jobs over one context (run a
+// prefix, change a stage's input, resume) are conversion.hpp's Conversion.
 #pragma once
 
 #include "monaca/contacts.hpp"
@@ -63,8 +64,9 @@ struct Analysis {
     std::vector<std::vector<double>> weights;   ///< per interval: Algorithm 1's joint weights W_j
     PoseEditResult pose_edit;                 ///< per drawing
     /// Wall time of each stage, in the order they ran ("working rate", "forward kinematics",
-    /// "key poses", "foot contacts", "cameras and cuts", "projection", "in-betweens",
-    /// "koma timing", "pose editing", "output motion").
+    /// "capture defects", "foot contacts", "key poses", "cameras and cuts", "projection",
+    /// "in-betweens", "koma timing", "pose editing", "output motion"). A Conversion that
+    /// re-ran a stage lists only the latest run of it and of the stages after it.
     std::vector<StageTime> stages;
 };
 
@@ -75,7 +77,7 @@ struct ConversionResult {
     Analysis analysis;
 };
 
-/// Runs every stage: working rate, T-pose guard, H, roles, capture defects (spikes repaired,
+/// Runs every stage (conversion.hpp's Conversion, run once): working rate, T-pose guard, H, roles, capture defects (spikes repaired,
 /// the clip split into takes at seams), key poses per take (valleys, extremes, fixed, contact,
 /// merged), contacts, cameras and cuts per take, 2D projection, in-betweens (the solver or a
 /// baseline), fast motion, koma timing, torso-twist omission and IK pinning.
