@@ -697,7 +697,9 @@ void inputs_timing(const Settings& from, Settings& to) {
     to.method = from.method;
 }
 
-void validate_timing(const State&) {}  // its settings were read (and checked) by "inbetweens"
+// Its settings (timing.*, method) are scalars: the settings table's ranges, checked by
+// Settings::validate whenever the settings are set.
+void validate_timing(const State&) {}
 
 void clear_timing(State& s) {
     Schedule& sch = s.sch();
@@ -800,7 +802,7 @@ void run_pose_edit(State& s) {
 // The schedule records every setting (spec §6 "settings"), so this stage reads them all.
 void inputs_output(const Settings& from, Settings& to) { to = from; }
 
-void validate_output(const State&) {}
+void validate_output(const State&) {}  // every setting was validated when it was set
 
 void clear_output(State& s) {
     s.sch().settings_json = Schedule().settings_json;
@@ -955,6 +957,8 @@ bool Conversion::has_run(const std::string& stage) const {
 }
 
 int Conversion::run_count(const std::string& stage) const { return checked(state_).marks[stage_index(stage)].runs; }
+
+void Conversion::discard(const std::string& stage) { discard_from(checked(state_), stage_index(stage)); }
 
 const Motion& Conversion::input() const { return *checked(state_).input; }
 const Settings& Conversion::settings() const { return checked(state_).settings; }

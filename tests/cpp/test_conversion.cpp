@@ -201,6 +201,16 @@ TEST_CASE("stage jobs: an unchanged stage is not run again; a changed setting re
     CHECK(c.run_count("analysis") == 2);
     check_same(convert(motion, s), c);
 
+    // Discarding a stage re-runs it and the later ones, and gives the same bits.
+    c.discard("timing");
+    CHECK(c.has_run("inbetweens"));
+    CHECK(c.next_stage() == "timing");
+    CHECK(c.schedule().drawings.empty());
+    c.run();
+    CHECK(c.run_count("inbetweens") == 3);
+    CHECK(c.run_count("timing") == 4);
+    check_same(convert(motion, s), c);
+
     // A result taken leaves nothing behind: the next run starts over.
     (void)c.take_result();
     CHECK(c.next_stage() == "analysis");

@@ -77,6 +77,9 @@ public:
     bool has_run(const std::string& stage) const;
     /// How many times `stage` has actually run (a cached stage is not counted again).
     int run_count(const std::string& stage) const;
+    /// Discards `stage`'s results and every later stage's (their notices and wall times
+    /// too); the next run runs them again. Earlier stages keep theirs.
+    void discard(const std::string& stage);
 
     const Motion& input() const;
     const Settings& settings() const;
