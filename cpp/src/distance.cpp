@@ -160,10 +160,41 @@ void JointCurves::build(const std::vector<int>& frames, int joint) {
     build_cubics(curve_, knots_.data(), points_.data(), static_cast<int>(n), cubics_, scratch_);
 }
 
+// Segment s of `frames` has the same cubic as segment p of `prev` when the knots it depends
+// on are the same: a Catmull-Rom segment's tangents come from its two knots and one
+// neighbour each side (the natural end conditions from the three knots at that end), so
+// the knots s − 1 .. s + 2 that exist, with the same ends; a linear segment from its two.
+// The natural cubic is global: none.
+namespace {
+bool same_segment(CurveType curve, const std::vector<int>& frames, std::size_t s, const std::vector<int>& prev,
+                  std::size_t p) {
+    if (curve == CurveType::NaturalCubic) return false;
+    const std::size_t m = frames.size() - 1, mp = prev.size() - 1;
+    if (frames[s] != prev[p] || frames[s + 1] != prev[p + 1]) return false;
+    if (curve == CurveType::Linear) return true;
+    if ((s == 0) != (p == 0) || (s + 1 == m) != (p + 1 == mp)) return false;
+    if (s > 0 && frames[s - 1] != prev[p - 1]) return false;
+    return s + 1 == m || frames[s + 2] == prev[p + 2];
+}
+}  // namespace
+
 void JointCurves::lengths(const std::vector<int>& frames, const std::vector<double>& W, std::vector<double>& out) {
     const int m = static_cast<int>(frames.size()) - 1, J = p_.num_joints;
     out.assign(static_cast<std::size_t>(J) * m, 0.0);
     if (first_.empty()) first_ = first_identical_joint(p_);
+    // The segments of the last call's placement that this one repeats (the verdicts of a
+    // solve differ by a few knots: window refinement, recalibration), taken from it.
+    const bool reuse = !last_frames_.empty() && last_weights_ == W;
+    std::vector<int> from(static_cast<std::size_t>(m), -1);
+    if (reuse)
+        for (int s = 0; s < m; ++s) {
+            const auto it = std::lower_bound(last_frames_.begin(), last_frames_.end() - 1, frames[static_cast<std::size_t>(s)]);
+            const std::size_t p = static_cast<std::size_t>(it - last_frames_.begin());
+            if (p + 1 < last_frames_.size() && same_segment(curve_, frames, static_cast<std::size_t>(s), last_frames_, p))
+                from[static_cast<std::size_t>(s)] = static_cast<int>(p);
+        }
+    const bool all_reused = reuse && std::none_of(from.begin(), from.end(), [](int p) { return p < 0; });
+    const std::size_t mp = last_frames_.empty() ? 0 : last_frames_.size() - 1;
     // A joint whose trajectory repeats an earlier one's to the bit has its curve and lengths
     // too: copied, not integrated again (the verdict of every pass reads these).
     computed_.assign(static_cast<std::size_t>(J), -1);
@@ -175,10 +206,17 @@ void JointCurves::lengths(const std::vector<int>& frames, const std::vector<doub
             std::copy_n(&out[static_cast<std::size_t>(source) * m], m, l);
             continue;
         }
-        build(frames, j);
-        for (int s = 0; s < m; ++s) l[s] = cubic_length(cubics_[s]);
+        if (!all_reused) build(frames, j);
+        for (int s = 0; s < m; ++s) {
+            const int p = from[static_cast<std::size_t>(s)];
+            l[s] = p >= 0 ? last_lengths_[static_cast<std::size_t>(j) * mp + static_cast<std::size_t>(p)]
+                          : cubic_length(cubics_[static_cast<std::size_t>(s)]);
+        }
         source = j;
     }
+    last_frames_ = frames;
+    last_weights_ = W;
+    last_lengths_ = out;
 }
 
 std::vector<double> JointCurves::distances(const std::vector<int>& frames, const std::vector<double>& W) {

@@ -66,6 +66,9 @@ private:
     CubicScratch<Vec2> scratch_;
     std::vector<int> first_;     // first_identical_joint(p_), when lengths() first needs it
     std::vector<int> computed_;  // per first joint: the joint whose lengths were computed
+    // The last lengths() call: its frames, weights and result.
+    std::vector<int> last_frames_;
+    std::vector<double> last_weights_, last_lengths_;
 };
 
 }  // namespace detail

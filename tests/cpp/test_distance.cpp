@@ -191,3 +191,33 @@ TEST_CASE("identical trajectories: found to the bit, their lengths computed once
         for (std::size_t s = 0; s < m; ++s) CHECK(all[s] == 0.0);  // W_0 = 0: not computed
     }
 }
+
+// JointCurves::lengths takes the segments its last call's placement shares with this one
+// (same knots around them) from that call: the lengths must be a fresh object's, to the bit,
+// whichever knots moved, for every curve (the natural cubic's are global: never shared).
+TEST_CASE("lengths of a placement sharing segments with the previous one: a fresh computation's, to the bit") {
+    const int N = 60, J = 3;
+    Positions2D p(N + 1, J);
+    for (int k = 0; k <= N; ++k)
+        for (int j = 0; j < J; ++j) {
+            const double t = static_cast<double>(k) / N;
+            p.at(k, j) = Vec2(std::sin((2.0 + j) * t) + 0.1 * j, std::cos(3.0 * t * t) * (1.0 + 0.3 * j));
+        }
+    const std::vector<std::vector<int>> placements{
+        {0, 10, 20, 30, 40, 50, 60}, {0, 10, 20, 31, 40, 50, 60}, {0, 11, 20, 31, 40, 50, 60},
+        {0, 11, 20, 31, 40, 50, 59, 60}, {0, 11, 20, 31, 40, 50, 59, 60}, {0, 60}, {0, 30, 60}, {0, 30, 45, 60}};
+    const std::vector<double> W{1.0, 0.0, 2.0};
+    for (CurveType curve : {CurveType::CatmullRom, CurveType::NaturalCubic, CurveType::Linear}) {
+        detail::JointCurves reused(p, curve);
+        for (const std::vector<int>& frames : placements) {
+            std::vector<double> a, b;
+            reused.lengths(frames, W, a);
+            detail::JointCurves(p, curve).lengths(frames, W, b);
+            CHECK(a == b);
+        }
+        std::vector<double> a, b;  // other weights: nothing taken from the call before
+        reused.lengths(placements[0], {}, a);
+        detail::JointCurves(p, curve).lengths(placements[0], {}, b);
+        CHECK(a == b);
+    }
+}
