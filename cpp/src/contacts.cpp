@@ -3,6 +3,7 @@
 
 #include "monaca/error.hpp"
 #include "monaca/speed.hpp"
+#include "settings_rows.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,14 +12,7 @@
 
 namespace monaca {
 
-void ContactSettings::validate() const {
-    require_range("contacts.speed_threshold", speed_threshold, 0.0, 10.0);
-    require_range("contacts.height_tolerance", height_tolerance, 0.0, 1.0);
-    require_range("contacts.low_percentile", low_percentile, 0.0, 50.0);
-    require_range("contacts.filter_sigma", filter_sigma, 0.0, 1.0);
-    require_range("contacts.max_gap", max_gap, 0.0, 10.0);
-    require_range("contacts.min_duration", min_duration, 0.0, 10.0);
-}
+void ContactSettings::validate() const { detail::check_rows(*this); }
 
 std::vector<FrameRange> contact_spans(const std::vector<bool>& in_contact, int max_gap_frames,
                                       int min_frames) {

@@ -3,6 +3,7 @@
 #include "monaca/cuts.hpp"
 
 #include "monaca/error.hpp"
+#include "settings_rows.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -134,10 +135,7 @@ using MinHeap = std::priority_queue<T, std::vector<T>, std::greater<T>>;
 
 }  // namespace
 
-void CutSettings::validate() const {
-    require_range("cuts.min_angle_deg", min_angle_deg, 0.0, 180.0);
-    require_range("cuts.min_duration", min_duration, 0.0, 3600.0);
-}
+void CutSettings::validate() const { detail::check_rows(*this); }
 
 double view_angle_deg(const Vec3& a, const Vec3& b) {
     const double la = glm::length(a), lb = glm::length(b);

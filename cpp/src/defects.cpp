@@ -2,6 +2,7 @@
 #include "monaca/defects.hpp"
 
 #include "monaca/error.hpp"
+#include "settings_rows.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,13 +10,7 @@
 
 namespace monaca {
 
-void DefectSettings::validate() const {
-    require_range("defects.jump_mads", jump_mads, 1.0, 1e6);
-    require_range("defects.jump_speed", jump_speed, 0.1, 1e6);
-    require_range("defects.spike_max_duration", spike_max_duration, 0.005, 2.0);
-    require_range("defects.frozen_min_duration", frozen_min_duration, 0.01, 60.0);
-    require_range("defects.frozen_tolerance", frozen_tolerance, 0.0, 0.01);
-}
+void DefectSettings::validate() const { detail::check_rows(*this); }
 
 const char* to_string(DefectKind kind) {
     switch (kind) {

@@ -2,6 +2,7 @@
 #include "monaca/extremes.hpp"
 
 #include "monaca/error.hpp"
+#include "settings_rows.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,11 +13,7 @@
 
 namespace monaca {
 
-void ExtremeSettings::validate() const {
-    require_range("keyposes.extreme_prominence", prominence, 0.01, 10.0);
-    require_range("keyposes.extreme_separation", separation, 0.0, 10.0);
-    require_range("keyposes.apex_prominence", apex_prominence, 0.001, 10.0);
-}
+void ExtremeSettings::validate() const { detail::check_rows(*this); }
 
 std::vector<int> local_maxima(const std::vector<double>& x, int lo, int hi) {
     std::vector<int> out;

@@ -5,18 +5,14 @@
 
 #include "kernel.hpp"
 #include "placement.hpp"
+#include "settings_rows.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 namespace monaca {
 
-void FastMotionSettings::validate() const {
-    require_range("fast.threshold", threshold, 0.0, 1.0);
-    require_range("fast.min_speed", min_speed, 0.0, 1000.0);
-    require_range("fast.omission", omission, 0.0, 0.999);
-    require_range("fast.obake", obake, 0, 4);
-}
+void FastMotionSettings::validate() const { detail::check_rows(*this); }
 
 double fast_reference_speed(const std::vector<double>& speed, FrameRange frames) {
     const int lo = std::max(0, frames.first), hi = std::min(static_cast<int>(speed.size()) - 1, frames.last);

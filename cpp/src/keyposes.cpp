@@ -2,6 +2,7 @@
 #include "monaca/keyposes.hpp"
 
 #include "monaca/error.hpp"
+#include "settings_rows.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,13 +16,7 @@
 namespace monaca {
 
 void KeyposeSettings::validate() const {
-    require_range("keyposes.filter_sigma", filter_sigma, 0.0, 2.0);
-    require_range("keyposes.window", window, 0.01, 10.0);
-    require_range("keyposes.min_separation", min_separation, 0.0, 10.0);
-    require_range("keyposes.count", count, -1, 1000000);
-    require_range("keyposes.depth_threshold", depth_threshold, 0.0, 1.0);
-    if (filter_edge != EdgeMode::Reflect && filter_edge != EdgeMode::Nearest)
-        throw SettingsError("keyposes.filter_edge", "must be reflect or nearest");
+    detail::check_rows(*this);
     tpose.validate();
 }
 

@@ -7,6 +7,7 @@
 
 #include "kernel.hpp"
 #include "placement.hpp"
+#include "settings_rows.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -41,23 +42,7 @@ const char* to_string(Relaxation r) {
 }
 
 void InbetweenSettings::validate() const {
-    require_range("inbetweens.count", count, -1, 100000);
-    require_range("inbetweens.dtw_threshold", dtw_threshold, 1e-6, 1.0);
-    require_range("inbetweens.dtw_window", dtw_window, 0, 100000);
-    require_range("inbetweens.max_adjacent_ratio", max_adjacent_ratio, 1.0, 1000.0);
-    require_range("inbetweens.still_threshold", still_threshold, 0.0, 1.0);
-    require_range("inbetweens.even_tolerance", even_tolerance, 0.001, 1.0);
-    switch (curve) {
-        case CurveType::NaturalCubic:
-        case CurveType::CatmullRom:
-        case CurveType::Linear: break;
-        default: throw SettingsError("inbetweens.curve", "unknown curve type");
-    }
-    switch (spacing) {
-        case Spacing::Tsume:
-        case Spacing::Even: break;
-        default: throw SettingsError("inbetweens.spacing", "unknown spacing");
-    }
+    detail::check_rows(*this);
 }
 
 namespace detail {

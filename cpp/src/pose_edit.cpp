@@ -4,6 +4,7 @@
 
 #include "monaca/error.hpp"
 #include "parallel.hpp"
+#include "settings_rows.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -235,10 +236,7 @@ const char* to_string(Limb limb) {
     return names[static_cast<int>(limb)];
 }
 
-void PoseEditSettings::validate() const {
-    require_range("pose_edit.twist_threshold_deg", twist_threshold_deg, 0.0, 180.0);
-    require_range("pose_edit.max_deviation_deg", max_deviation_deg, 0.0, 180.0);
-}
+void PoseEditSettings::validate() const { detail::check_rows(*this); }
 
 std::vector<double> torso_twist(const Positions& world, const RoleMap& roles) {
     const int F = world.num_frames, J = world.num_joints;

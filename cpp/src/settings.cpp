@@ -2,10 +2,13 @@
 
 #include "monaca/error.hpp"
 #include "json_text.hpp"
+#include "settings_rows.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <sstream>
+#include <type_traits>
 
 namespace monaca {
 
@@ -213,6 +216,54 @@ const std::vector<SettingInfo>& setting_infos() {
 
 void set_setting(Settings& s, const std::string& name, const SettingValue& value) { field(name).set(s, value); }
 SettingValue get_setting(const Settings& s, const std::string& name) { return field(name).get(s); }
+
+namespace detail {
+
+template <class Struct>
+void check_rows(const Struct& s) {
+    // Each row names its struct; only the rows of Struct expand to a check here.
+#define MONACA_UNPAREN(...) __VA_ARGS__
+#define MONACA_RANGE(name, Row, in_struct, lo, hi)                                        \
+    if constexpr (std::is_same_v<Struct, Row>) {                                         \
+        using Value = std::decay_t<decltype(s.in_struct)>;                               \
+        require_range(name, s.in_struct, static_cast<Value>(lo), static_cast<Value>(hi)); \
+    }
+#define MONACA_FLOAT(name, Row, in_settings, in_struct, lo, hi, unit, section, help) \
+    MONACA_RANGE(name, Row, in_struct, lo, hi)
+#define MONACA_INT(name, Row, in_settings, in_struct, lo, hi, unit, section, help) \
+    MONACA_RANGE(name, Row, in_struct, lo, hi)
+#define MONACA_BOOL(name, Row, in_settings, in_struct, section, help)
+#define MONACA_CHOICE(name, Row, in_settings, in_struct, values, section, help)                 \
+    if constexpr (std::is_same_v<Struct, Row>) {                                                \
+        const auto allowed = {MONACA_UNPAREN values};                                            \
+        if (std::find(allowed.begin(), allowed.end(), s.in_struct) == allowed.end()) {          \
+            std::vector<std::string> names;                                                      \
+            for (auto v : allowed) names.emplace_back(to_string(v));                             \
+            throw SettingsError(name, "unknown value (" + std::to_string(static_cast<int>(s.in_struct)) + \
+                                          "); expected " + either(names));                       \
+        }                                                                                        \
+    }
+#include "settings.def"
+#undef MONACA_CHOICE
+#undef MONACA_BOOL
+#undef MONACA_INT
+#undef MONACA_FLOAT
+#undef MONACA_RANGE
+#undef MONACA_UNPAREN
+}
+
+template void check_rows(const KeyposeSettings&);
+template void check_rows(const TposeGuardSettings&);
+template void check_rows(const ExtremeSettings&);
+template void check_rows(const DefectSettings&);
+template void check_rows(const ContactSettings&);
+template void check_rows(const ViewSettings&);
+template void check_rows(const CutSettings&);
+template void check_rows(const InbetweenSettings&);
+template void check_rows(const FastMotionSettings&);
+template void check_rows(const PoseEditSettings&);
+
+}  // namespace detail
 
 void Settings::validate() const {
     // Scalars: the table's ranges (a value set directly in C++ is checked here too).

@@ -2,6 +2,7 @@
 #include "monaca/speed.hpp"
 
 #include "monaca/error.hpp"
+#include "settings_rows.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -314,9 +315,7 @@ std::vector<double> gaussian_lowpass(const std::vector<double>& signal, double s
     return out;
 }
 
-void TposeGuardSettings::validate() const {
-    require_range("keyposes.tpose_ratio", ratio, 2.0, 1e6);
-}
+void TposeGuardSettings::validate() const { detail::check_rows(*this); }
 
 double percentile(std::vector<double> values, double p) {
     require_range("percentile", p, 0.0, 100.0);

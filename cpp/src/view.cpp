@@ -6,6 +6,7 @@
 #include "huge_pages.hpp"
 #include "int128.hpp"
 #include "parallel.hpp"
+#include "settings_rows.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -913,10 +914,7 @@ void Camera::validate() const {
 
 Vec3 Camera::forward() const { return glm::normalize(target - position); }
 
-void ViewSettings::validate() const {
-    require_range("view.fov_deg", fov_deg, 1.0, 170.0);
-    require_range("view.margin", margin, 0.0, 10.0);
-}
+void ViewSettings::validate() const { detail::check_rows(*this); }
 
 Camera fit_camera(const Positions& world, const RoleMap& roles, FrameRange frames,
                   const Vec3& view, double height, const ViewSettings& settings) {

@@ -149,9 +149,21 @@ void check_stage_range(const char* name, V lo, V hi, Set set) {
     }
 }
 
+// A choice's member set to no value of its enum: the stage's own validate() names the row.
+template <class Struct, class Set>
+void check_stage_choice(const char* name, Set set) {
+    CAPTURE(name);
+    if constexpr (has_validate<Struct>::value) {
+        Struct x{};
+        CHECK_NOTHROW(x.validate());
+        set(x);
+        CHECK_THROWS_WITH_AS(x.validate(), doctest::Contains(name), SettingsError);
+    }
+}
+
 }  // namespace
 
-TEST_CASE("every row of the table: the stage's own validate() accepts exactly the row's range") {
+TEST_CASE("every row of the table: the stage's own validate() accepts exactly the row's range and choices") {
     int rows = 0;
 #define MONACA_FLOAT(name, Struct, in_settings, in_struct, lo, hi, unit, section, help) \
     ++rows;                                                                              \
@@ -160,7 +172,9 @@ TEST_CASE("every row of the table: the stage's own validate() accepts exactly th
     ++rows;                                                                            \
     check_stage_range<Struct, int>(name, lo, hi, [](Struct& x, int v) { x.in_struct = v; });
 #define MONACA_BOOL(name, Struct, in_settings, in_struct, section, help) ++rows;
-#define MONACA_CHOICE(name, Struct, in_settings, in_struct, values, section, help) ++rows;
+#define MONACA_CHOICE(name, Struct, in_settings, in_struct, values, section, help) \
+    ++rows;                                                                          \
+    check_stage_choice<Struct>(name, [](Struct& x) { x.in_struct = static_cast<decltype(x.in_struct)>(99); });
 #include "../../cpp/src/settings.def"
 #undef MONACA_FLOAT
 #undef MONACA_INT
