@@ -164,3 +164,18 @@ def test_fast_rule_on_the_coarse_first_attempt():
     assert r.applied and r.conditions and r.count == 15 and r.relaxation == "none"
     a, b = r.omitted
     assert a < kh <= b and r.omitted_share > 0.5
+
+
+def test_coarse_first_attempt_falls_back_to_every_frame():
+    """002_08 [1224, 1498] (60 fps resampled: its steps come in equal pairs), 39 in-betweens:
+    40·274·275 = 3.01e6 states, just above the coarse first attempt's 3e6, so every second
+    frame comes first, and there no placement meets the conditions on the surrogate at all.
+    Every frame then gets its turn before any relaxation (partition.hpp "Complexity"): one
+    coarse pass, one at every frame, the count asked placed on the exact D. With 38
+    in-betweens (2.94e6 states) the first pass is at every frame."""
+    X, W = load("002_08_1224_1498")
+    r = P.partition_tsume(X, 39, weights=W)
+    assert r.grid == 1 and r.passes == 2 and r.relaxation == "none" and r.count == 39 and tsume_ok(r)
+    np.testing.assert_array_equal(r.distances, P.segment_distances(X, r.frames, "catmull_rom", W))
+    below = P.partition_tsume(X, 38, weights=W)
+    assert below.grid == 1 and below.passes == 1 and below.count == 38
