@@ -41,7 +41,8 @@ constexpr double kTableBudget = 1.5e6;
 constexpr double kBandFactor = 8.0;
 constexpr int kMaxBand = (1 << 14) - 1;  // offsets take 14 bits of a backpointer, the phase 2
 constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr double kSlack = 1e-12;  // absolute slack on the windows (D̃ sums to about 1)
+constexpr double kSlack = 1e-12;
+constexpr double kInPlaceBytes = 256.0 * 1024.0;  // PlacementSolver::extend  // absolute slack on the windows (D̃ sums to about 1)
 
 // 4-point Gauss–Legendre on [0, 1]: the curve models' segment lengths (a surrogate, exact to
 // a few 1e-4 on the smooth segments between two drawings; the verdict is the exact D's).
@@ -688,7 +689,11 @@ void PlacementSolver::extend(int layers) {
                 }
             }
         };
-        index_by_end();
+        // The next layer reads the states ending at each j. A layer of at most kInPlaceBytes is
+        // read where it is: sweeping j, each row's state moves one column, so the rows read stay
+        // in the L1 cache and their pages in the TLB. A larger one is first copied by end.
+        const bool in_place = static_cast<double>(cur_.size()) * sizeof(float) <= kInPlaceBytes;
+        if (!in_place) index_by_end();
         for (int j = m; j < M_ - 1; ++j) {
             const int fj = t_.frame[static_cast<std::size_t>(j)];
             for (int from = 0; from < phases_; ++from) {
@@ -702,16 +707,24 @@ void PlacementSolver::extend(int layers) {
                 cand_f_.resize(static_cast<std::size_t>(n_in));
                 cand_o_.resize(static_cast<std::size_t>(n_in));
                 const std::uint16_t* in = &t_.in[static_cast<std::size_t>(j) * B_];
-                const float* f = &by_end_[static_cast<std::size_t>(from) * MB + static_cast<std::size_t>(j) * B_];
                 const float* d = &t_.d[static_cast<std::size_t>(j) * B_];
                 std::size_t count = 0;
-                for (int r = 0; r < n_in; ++r) {
-                    const int o = in[r];
-                    const float v = f[o];  // the state (j − o − 1, j)
-                    cand_d_[count] = d[o];
-                    cand_f_[count] = v;
-                    cand_o_[count] = o;
-                    count += v < kInf;
+                const auto gather = [&](auto state) {
+                    for (int r = 0; r < n_in; ++r) {
+                        const int o = in[r];
+                        const float v = state(o);  // the state (j − o − 1, j)
+                        cand_d_[count] = d[o];
+                        cand_f_[count] = v;
+                        cand_o_[count] = o;
+                        count += v < kInf;
+                    }
+                };
+                if (in_place) {
+                    const float* layer = &cur_[static_cast<std::size_t>(from) * MB];
+                    gather([&](int o) { return layer[static_cast<std::size_t>(j - o - 1) * B_ + static_cast<std::size_t>(o)]; });
+                } else {
+                    const float* f = &by_end_[static_cast<std::size_t>(from) * MB + static_cast<std::size_t>(j) * B_];
+                    gather([&](int o) { return f[o]; });
                 }
                 if (count == 0) continue;
                 cand_d_.resize(count);
