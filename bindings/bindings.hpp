@@ -19,6 +19,10 @@
 #include <utility>
 #include <vector>
 
+namespace monaca {
+struct CutPlan;
+}
+
 namespace monaca_py {
 
 namespace py = pybind11;
@@ -171,5 +175,9 @@ FramesJointsArg<Arr> frames_joints_arg(const py::handle& obj, int k, const char*
     out.copy_ = frames_joints_from_numpy<Arr>(obj, k, what);
     return out;
 }
+
+/// A cut plan as plan_cuts returns it (view.cpp): cuts (frames, intervals, view, camera,
+/// duration) and the imaginary line.
+AnyDict plan_dict(const monaca::CutPlan& plan);
 
 }  // namespace monaca_py

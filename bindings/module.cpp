@@ -20,6 +20,7 @@ void bind_pipeline(py::module_& m);
 void bind_pose_edit(py::module_& m);
 void bind_baselines(py::module_& m);
 void bind_gltf(py::module_& m);
+void bind_conversion(py::module_& m);
 
 PYBIND11_MODULE(_core, m) {
     m.doc() = "MoNACA C++ core (private; use the monaca package)";
@@ -35,6 +36,7 @@ PYBIND11_MODULE(_core, m) {
     bind_view(m);
     bind_schedule(m);
     bind_pipeline(m);
+    bind_conversion(m);  // after bind_pipeline: it returns the Analysis class
     bind_pose_edit(m);
     bind_baselines(m);
     bind_gltf(m);

@@ -161,6 +161,21 @@ void bind_analysis_class(py::module_& m) {
 
 }  // namespace
 
+/// The dict _core.convert returns (also the Conversion's results, conversion.cpp).
+monaca_py::AnyDict result_dict(ConversionResult&& r, const py::object& motion_obj) {
+    py::dict out;
+    out["schedule"] = format_schedule(r.schedule);
+    out["motion"] = std::move(r.motion);
+    out["drawings"] = std::move(r.drawings);
+    // The working motion: the caller's own object when it already was at the working rate.
+    if (r.analysis.working_is_input)
+        out["working"] = motion_obj;
+    else
+        out["working"] = std::move(r.analysis.working);
+    out["analysis"] = py::cast(std::move(r.analysis), py::return_value_policy::move);
+    return out;
+}
+
 void bind_pipeline(py::module_& m) {
     bind_analysis_class(m);
     m.def("setting_infos", []() -> monaca_py::DictList {
@@ -183,16 +198,6 @@ void bind_pipeline(py::module_& m) {
             const Settings s = parse_settings(settings_json, "settings");
             r = convert(motion, s, source_path, threads);
         }
-        py::dict out;
-        out["schedule"] = format_schedule(r.schedule);
-        out["motion"] = std::move(r.motion);
-        out["drawings"] = std::move(r.drawings);
-        // The working motion: the caller's own object when it already was at the working rate.
-        if (r.analysis.working_is_input)
-            out["working"] = motion_obj;
-        else
-            out["working"] = std::move(r.analysis.working);
-        out["analysis"] = py::cast(std::move(r.analysis), py::return_value_policy::move);
-        return out;
+        return result_dict(std::move(r), motion_obj);
     }, py::arg("motion"), py::arg("settings_json") = "{}", py::arg("source_path") = "", py::arg("threads") = 0);
 }

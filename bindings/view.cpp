@@ -152,10 +152,19 @@ monaca_py::AnyDict line_dict(const ImaginaryLine& l) {
     return d;
 }
 
-monaca_py::AnyDict plan_dict(const CutPlan& plan) {
+FrameRange range_of(const ViewAnalysis& a, int first, const py::object& last) {
+    return {first, last.is_none() ? a.num_frames() - 1 : last.cast<int>()};
+}
+
+}  // namespace
+
+// Outside the anonymous namespace: the Conversion's cut plan (conversion.cpp) crosses as
+// the same dict as plan_cuts, so monaca.view reads both alike.
+namespace monaca_py {
+AnyDict plan_dict(const CutPlan& plan) {
     py::list cuts;
     for (const PlannedCut& c : plan.cuts) {
-        monaca_py::AnyDict d;
+        AnyDict d;
         d["frames"] = py::make_tuple(c.frames.first, c.frames.last);
         d["intervals"] = py::make_tuple(c.intervals.first, c.intervals.last);
         d["view"] = vec3_to(c.view);
@@ -163,17 +172,13 @@ monaca_py::AnyDict plan_dict(const CutPlan& plan) {
         d["duration"] = c.duration;
         cuts.append(d);
     }
-    monaca_py::AnyDict out;
+    AnyDict out;
     out["cuts"] = cuts;
     out["line"] = line_dict(plan.line);
     return out;
 }
 
-FrameRange range_of(const ViewAnalysis& a, int first, const py::object& last) {
-    return {first, last.is_none() ? a.num_frames() - 1 : last.cast<int>()};
-}
-
-}  // namespace
+}  // namespace monaca_py
 
 void bind_view(py::module_& m) {
     m.def("view_settings_defaults", [] { return view_dict(ViewSettings{}); });
@@ -346,7 +351,7 @@ void bind_view(py::module_& m) {
                 py::gil_scoped_release release;
                 plan = plan_cuts(p, roles, s, keyposes, fps, height, cs, vs, f);
             }
-            return plan_dict(plan);
+            return monaca_py::plan_dict(plan);
         },
         py::arg("positions"), py::arg("roles"), py::arg("speed"), py::arg("keyposes"),
         py::arg("fps"), py::arg("height"), py::arg("cuts") = py::dict(),
@@ -355,7 +360,7 @@ void bind_view(py::module_& m) {
     m.def(
         "single_camera_plan",
         [](const monaca_py::AnyDict& camera, int num_frames, const std::vector<int>& keyposes, double fps) {
-            return plan_dict(single_camera_plan(camera_from(camera), num_frames, keyposes, fps));
+            return monaca_py::plan_dict(single_camera_plan(camera_from(camera), num_frames, keyposes, fps));
         },
         py::arg("camera"), py::arg("num_frames"), py::arg("keyposes"), py::arg("fps"));
 }

@@ -30,6 +30,7 @@ from .curves import Curve, dtw_distance
 from . import analysis
 from . import defects, extremes
 from .pipeline import ConversionResult, Settings, convert, setting_infos
+from .conversion import Conversion
 from .schedule import Schedule, read_schedule, schedule_id, write_schedule
 from .gltf import read_gltf, write_gltf
 from .usd import write_usd
@@ -112,6 +113,7 @@ __all__ = [
     "character_height",
     "synthetic_clip",
     "convert",
+    "Conversion",
     "Settings",
     "ConversionResult",
     "Analysis",

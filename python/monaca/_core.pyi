@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Analysis', 'Curve2D', 'Curve3D', 'Defect', 'Extreme', 'FastMotionResult', 'InbetweenResult', 'InbetweenSettings', 'KeyposeCandidate', 'MORISHIMA_MAX_FRAMES', 'Motion', 'ROBERTS_MAX_FRAMES', 'RoleMap', 'Skeleton', 'StageTime', 'ViewAnalysis', 'adjacent_ratio', 'analyse_views', 'apply_fast_motion', 'camera_defaults', 'character_height', 'choose_inbetweens', 'contact_settings_defaults', 'contact_spans', 'convert', 'count_inbetweens', 'cut_settings_defaults', 'defect_settings_defaults', 'detect_defects', 'detect_roles', 'detect_tpose_frame', 'downsample_frames', 'dtw_distance', 'edit_drawings', 'extreme_settings_defaults', 'face_directions', 'face_directions_from_bone', 'fastest_frame', 'fit_camera', 'foot_contacts', 'format_bvh', 'format_gltf', 'gaussian_lowpass', 'imaginary_line', 'interval_speed', 'joint_displacements', 'joint_entropy', 'joint_weighting', 'joint_weights', 'key_out_frames', 'keypose_settings_defaults', 'limb_extremes', 'limb_names', 'measure_inbetweens', 'morishima_inbetweens', 'morishima_objective', 'morishima_pose_distance', 'name_tokens', 'normalize_schedule', 'normalize_settings', 'optimal_view', 'parse_bvh', 'partition_even', 'partition_tsume', 'peak_prominences', 'plan_cuts', 'plan_interval_twist', 'pose_edit_settings_defaults', 'project', 'read_bvh', 'read_gltf', 'read_schedule_text', 'rebuild_error', 'rebuild_trajectories', 'roberts_error_table', 'roberts_inbetweens', 'roberts_keyframes', 'roberts_segment_error', 'roberts_selection_error', 'role_names', 'root_apexes', 'schedule_id', 'segment_distances', 'select_keyposes', 'select_keyposes_from_speed', 'setting_infos', 'single_camera_plan', 'spacing_conditions', 'speed_distribution', 'torso_twist', 'two_bone_ik', 'validate_camera', 'validate_contact_settings', 'validate_cut_settings', 'validate_keypose_settings', 'validate_pose_edit_settings', 'validate_view_settings', 'view_score', 'view_settings_defaults', 'write_bvh', 'write_file_atomic', 'write_file_text_atomic', 'write_gltf']
+__all__: list[str] = ['Analysis', 'Conversion', 'Curve2D', 'Curve3D', 'Defect', 'Extreme', 'FastMotionResult', 'InbetweenResult', 'InbetweenSettings', 'KeyposeCandidate', 'MORISHIMA_MAX_FRAMES', 'Motion', 'ROBERTS_MAX_FRAMES', 'RoleMap', 'Skeleton', 'StageTime', 'ViewAnalysis', 'adjacent_ratio', 'analyse_views', 'apply_fast_motion', 'camera_defaults', 'character_height', 'choose_inbetweens', 'contact_settings_defaults', 'contact_spans', 'convert', 'count_inbetweens', 'cut_settings_defaults', 'defect_settings_defaults', 'detect_defects', 'detect_roles', 'detect_tpose_frame', 'downsample_frames', 'dtw_distance', 'edit_drawings', 'extreme_settings_defaults', 'face_directions', 'face_directions_from_bone', 'fastest_frame', 'fit_camera', 'foot_contacts', 'format_bvh', 'format_gltf', 'gaussian_lowpass', 'imaginary_line', 'interval_speed', 'joint_displacements', 'joint_entropy', 'joint_weighting', 'joint_weights', 'key_out_frames', 'keypose_settings_defaults', 'limb_extremes', 'limb_names', 'measure_inbetweens', 'morishima_inbetweens', 'morishima_objective', 'morishima_pose_distance', 'name_tokens', 'normalize_schedule', 'normalize_settings', 'optimal_view', 'parse_bvh', 'partition_even', 'partition_tsume', 'peak_prominences', 'plan_cuts', 'plan_interval_twist', 'pose_edit_settings_defaults', 'project', 'read_bvh', 'read_gltf', 'read_schedule_text', 'rebuild_error', 'rebuild_trajectories', 'roberts_error_table', 'roberts_inbetweens', 'roberts_keyframes', 'roberts_segment_error', 'roberts_selection_error', 'role_names', 'root_apexes', 'schedule_id', 'segment_distances', 'select_keyposes', 'select_keyposes_from_speed', 'setting_infos', 'single_camera_plan', 'spacing_conditions', 'speed_distribution', 'torso_twist', 'two_bone_ik', 'validate_camera', 'validate_contact_settings', 'validate_cut_settings', 'validate_keypose_settings', 'validate_pose_edit_settings', 'validate_view_settings', 'view_score', 'view_settings_defaults', 'write_bvh', 'write_file_atomic', 'write_file_text_atomic', 'write_gltf']
 class Skeleton:
     """
     Joint names, hierarchy (parent < child), rest offsets, channels.
@@ -561,6 +561,75 @@ class Analysis:
         """
         (frames, joints, 3) world positions of the working motion (spikes repaired)
         """
+class Conversion:
+    """
+    The conversion as stage jobs: run a prefix of the stages, change a stage's input, resume (monaca::Conversion). Private: use monaca.Conversion.
+    """
+    @staticmethod
+    def stage_names() -> list[str]:
+        """
+        The stage names in run order.
+        """
+    def __init__(self, motion: typing.Any, settings_json: str = '{}', source_path: str = '', threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+        ...
+    def cut_plan(self) -> dict[str, typing.Any]:
+        """
+        The cuts and cameras on the source frames as _core.plan_cuts gives them (empty before "cuts").
+        """
+    def discard(self, stage: str) -> None:
+        ...
+    def has_run(self, stage: str) -> bool:
+        ...
+    def next_stage(self) -> str:
+        ...
+    def result(self) -> dict[str, typing.Any]:
+        """
+        The whole result (a copy), as _core.convert returns it.
+        """
+    def run(self) -> None:
+        """
+        Runs every stage not yet run (or whose settings changed).
+        """
+    def run_count(self, stage: str) -> int:
+        ...
+    def run_until(self, stage: str) -> None:
+        """
+        Runs the stages up to and including `stage`.
+        """
+    def set_camera(self, camera_json: str) -> None:
+        """
+        The camera's JSON object, or 'null' for the automatic views again.
+        """
+    def set_contact_spans(self, spans: typing.Annotated[collections.abc.Sequence[collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex]]], "FixedSize(2)"] | None) -> None:
+        """
+        (left, right) lists of inclusive (first, last) working frames, or None.
+        """
+    def set_keyposes(self, frames: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> None:
+        ...
+    def set_settings(self, settings_json: str) -> None:
+        ...
+    def set_threads(self, threads: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def take_result(self) -> dict[str, typing.Any]:
+        """
+        The whole result, moved out: every stage runs again on the next run.
+        """
+    @property
+    def analysis(self) -> Analysis:
+        """
+        The stages' results so far (later fields empty): refers into this conversion.
+        """
+    @property
+    def schedule_json(self) -> str:
+        """
+        The schedule as far as the stages run so far fill it (its canonical text).
+        """
+    @property
+    def settings_json(self) -> str:
+        ...
+    @property
+    def threads(self) -> int:
+        ...
 def adjacent_ratio(distances: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> float:
     ...
 def analyse_views(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], roles: RoleMap, face_directions: typing.Annotated[numpy.typing.ArrayLike | None, numpy.float64, "(frames, 3)"] = None) -> ViewAnalysis:
