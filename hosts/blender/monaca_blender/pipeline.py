@@ -84,16 +84,19 @@ def working_fps(settings_json: Mapping[str, Any]) -> float:
 
 
 def to_core_settings(monaca, settings_json: Mapping[str, Any]):
-    """The nested settings JSON -> what ``monaca.convert`` takes (a ``monaca.Settings`` when
-    the package has one; it validates and names any bad field)."""
-    cls = getattr(monaca, "Settings", None)
-    if cls is None:
-        return dict(settings_json)
-    for ctor in ("from_dict", "from_json_dict"):
-        fn = getattr(cls, ctor, None)
-        if fn is not None:
-            return fn(dict(settings_json))
-    return cls(dict(settings_json))  # monaca.Settings(data): the nested JSON, validated
+    """The nested settings JSON -> a ``monaca.Settings`` (the core validates it and names any
+    bad field)."""
+    return monaca.Settings(dict(settings_json))
+
+
+def conversion(monaca, motion, settings_json: Mapping[str, Any],
+               role_overrides: Optional[Mapping[str, str]] = None):
+    """A ``monaca.Conversion`` of ``motion`` for these settings, not yet run: the steps run it
+    only as far as they need (its stages: ``monaca.Conversion.stage_names()``)."""
+    sj = dict(settings_json)
+    if role_overrides:
+        sj["roles"] = {**dict(sj.get("roles", {}) or {}), **{k: v for k, v in role_overrides.items() if v}}
+    return monaca.Conversion(motion, to_core_settings(monaca, sj))
 
 
 def working_motion(motion, settings_json: Mapping[str, Any]):
@@ -128,51 +131,26 @@ class KeyposeStep:
     takes: List[Tuple[int, int]] = field(default_factory=list)
 
 
-#: The conversion's settings that the key poses do not depend on, set so the key-pose step
-#: does no in-between, fast-motion or pose-editing work.
-_ANALYSIS_ONLY = {"inbetweens": {"count": 0}, "fast": {"enabled": False},
-                  "pose_edit": {"twist_omission": False, "hand_pinning": False, "foot_pinning": False}}
-
-
 def keyposes(monaca, motion, settings_json: Mapping[str, Any],
              fixed: Sequence[int] = ()) -> KeyposeStep:
     """§3.1: key poses of the motion at the working rate (the user's ``fixed`` keys kept),
     as the conversion finds them: per take after the capture defects are repaired or split
-    (issue 16), with the extremes among them (issue 20) and each key's kind. A package
-    without key kinds gets the speed valleys of ``monaca.analysis.select_keyposes``."""
-    from monaca import analysis  # noqa: PLC0415
-
-    if getattr(monaca, "defects", None) is not None and getattr(monaca, "convert", None) is not None:
-        sj = copy.deepcopy(dict(settings_json))
-        kp = dict(sj.get("keyposes", {}) or {})
-        kp["fixed"] = [int(f) for f in fixed]
-        kp["frames"] = []
-        sj["keyposes"] = kp
-        for group, values in _ANALYSIS_ONLY.items():
-            sj[group] = {**dict(sj.get(group, {}) or {}), **values}
-        r = convert(monaca, motion, sj)
-        a, s = r.analysis, r.schedule
-        notice = "; ".join(n for n in s.notices if "T-pose" in n or "capture defects" in n)
-        return KeyposeStep([int(f) for f in s.keyposes], [float(v) for v in a.speed],
-                           [float(v) for v in a.filtered_speed], float(s.source.fps), notice,
-                           [str(k) for k in s.keyposes_kind],
-                           [{"kind": d.kind, "frames": tuple(d.frames), "action": d.action} for d in s.defects],
-                           [tuple(t) for t in s.takes])
-    work = working_motion(motion, settings_json)
-    kp = dict(st.get_path(settings_json, "keyposes", {}) or {})
-    for k in ("fixed", "frames"):
-        kp.pop(k, None)
-    names = {f.name for f in __import__("dataclasses").fields(analysis.KeyposeSettings)}
-    guard = kp.pop("tpose_guard", None)
-    ratio = kp.pop("tpose_ratio", None)
-    s = analysis.KeyposeSettings(**{k: v for k, v in kp.items() if k in names})
-    if guard is not None and "tpose_guard" in names:
-        s.tpose_guard = bool(guard)
-    if ratio is not None and "tpose_ratio" in names:
-        s.tpose_ratio = float(ratio)
-    r = analysis.select_keyposes(work, settings=s, fixed=[int(f) for f in fixed])
-    return KeyposeStep([int(f) for f in r.keyposes], [float(v) for v in r.speed],
-                       [float(v) for v in r.filtered_speed], float(work.fps), r.tpose.notice())
+    (issue 16), with the extremes among them (issue 20) and each key's kind. The conversion
+    runs to its "keyposes" stage only."""
+    sj = copy.deepcopy(dict(settings_json))
+    kp = dict(sj.get("keyposes", {}) or {})
+    kp["fixed"] = [int(f) for f in fixed]
+    kp["frames"] = []  # the automatic key poses, whatever the user set before
+    sj["keyposes"] = kp
+    c = conversion(monaca, motion, sj)
+    c.run_until("keyposes")
+    a, s = c.analysis, c.schedule
+    notice = "; ".join(n for n in s.notices if "T-pose" in n or "capture defects" in n)
+    return KeyposeStep([int(f) for f in a.keyposes], [float(v) for v in a.speed],
+                       [float(v) for v in a.filtered_speed], float(s.source.fps), notice,
+                       [str(k) for k in a.keyposes_kind],
+                       [{"kind": d.kind, "frames": tuple(d.frames), "action": d.action} for d in a.defects],
+                       [tuple(t) for t in a.takes])
 
 
 @dataclass
@@ -183,18 +161,16 @@ class ContactStep:
 
 
 def contacts(monaca, motion, settings_json: Mapping[str, Any], role_overrides: Mapping[str, str]) -> ContactStep:
-    """§3.1 / paper §6 (B): foot contact spans per ankle at the working rate."""
-    from monaca import analysis  # noqa: PLC0415
-
-    work = working_motion(motion, settings_json)
-    rm = monaca.detect_roles(work, {k: v for k, v in role_overrides.items() if v})
-    feet = [rm["left_ankle"], rm["right_ankle"]]
-    c = dict(st.get_path(settings_json, "contacts", {}) or {})
-    names = {f.name for f in __import__("dataclasses").fields(analysis.ContactSettings)}
-    s = analysis.ContactSettings(**{k: v for k, v in c.items() if k in names})
-    out = analysis.foot_contacts(work, feet=feet, settings=s)
-    jn = list(work.joint_names)
-    return ContactStep([jn[fc.joint] for fc in out], [list(fc.spans) for fc in out], float(work.fps))
+    """§3.1 / paper §6 (B): foot contact spans per ankle at the working rate, as the
+    conversion detects them (the user's spans in the settings are left out: this is the
+    detection they start from). The conversion runs to its "contacts" stage only."""
+    c = conversion(monaca, motion, settings_json, role_overrides)
+    c.set_contact_spans(None)
+    c.run_until("contacts")
+    a, s = c.analysis, c.schedule
+    jn = list(motion.joint_names)
+    feet = [jn[a.roles[role]] for role in ("left_ankle", "right_ankle")]
+    return ContactStep(feet, [[(int(x), int(y)) for x, y in foot] for foot in a.contacts], float(s.source.fps))
 
 
 @dataclass
@@ -206,26 +182,31 @@ class ViewStep:
 
 def viewpoint(monaca, motion, settings_json: Mapping[str, Any], role_overrides: Mapping[str, str],
               keyframes: Sequence[int], *, face_directions=None) -> ViewStep:
-    """§3.2–3.3: cameras and cuts for the key intervals (or the user's camera as one cut),
-    and the per-frame pose triangles (paper §6 (D): shown as a mesh)."""
-    from monaca import analysis, view  # noqa: PLC0415
+    """§3.2–3.3: cameras and cuts for the key intervals ``keyframes`` (or the user's camera
+    as one cut), and the per-frame pose triangles (paper §6 (D): shown as a mesh). The
+    conversion runs to its "cuts" stage only.
 
-    work = working_motion(motion, settings_json)
-    rm = monaca.detect_roles(work, {k: v for k, v in role_overrides.items() if v})
-    speed = analysis.speed_distribution(work)
-    vs_names = {f.name for f in __import__("dataclasses").fields(view.ViewSettings)}
-    cs_names = {f.name for f in __import__("dataclasses").fields(view.CutSettings)}
-    vs = view.ViewSettings(**{k: v for k, v in (st.get_path(settings_json, "view", {}) or {}).items()
-                              if k in vs_names})
-    cs = view.CutSettings(**{k: v for k, v in (st.get_path(settings_json, "cuts", {}) or {}).items()
-                             if k in cs_names})
-    camera = st.get_path(settings_json, "camera")
-    plan = view.plan_cuts(work, rm, speed, list(keyframes), cuts=cs, view=vs,
-                          face_directions=face_directions, camera=camera)
-    va = view.analyse_views(work, rm, face_directions)
-    tris = [tuple(int(v) for v in t) for t in va.triangle_joints]
-    return ViewStep([(int(c.frames[0]), int(c.frames[1]), c.camera.to_dict()) for c in plan.cuts],
-                    tris, float(work.fps))
+    Face directions from the host (a face bone) are no input of the conversion, so with
+    them the cuts are planned by ``monaca.view.plan_cuts`` over the conversion's own
+    positions, speed, key poses and H."""
+    from monaca import view  # noqa: PLC0415
+
+    sj = copy.deepcopy(dict(settings_json))
+    sj["keyposes"] = {**dict(sj.get("keyposes", {}) or {}), "frames": [int(f) for f in keyframes]}
+    c = conversion(monaca, motion, sj, role_overrides)
+    if face_directions is None:
+        c.run_until("cuts")
+        plan = c.cut_plan
+    else:
+        c.run_until("keyposes")
+        a, s = c.analysis, c.settings.to_dict()
+        plan = view.plan_cuts(a.world, a.roles, a.speed, [int(k) for k in a.keyposes], float(c.schedule.source.fps),
+                              float(a.height), cuts=view.CutSettings(**s["cuts"]), view=view.ViewSettings(**s["view"]),
+                              face_directions=face_directions, camera=s["camera"])
+    a = c.analysis
+    tris = [tuple(int(v) for v in t) for t in view.analyse_views(a.world, a.roles, face_directions).triangle_joints]
+    return ViewStep([(int(cut.frames[0]), int(cut.frames[1]), cut.camera.to_dict()) for cut in plan.cuts],
+                    tris, float(c.schedule.source.fps))
 
 
 def convert(monaca, motion, settings_json: Mapping[str, Any], source_path: str = "", **extra):
@@ -255,5 +236,5 @@ def convert(monaca, motion, settings_json: Mapping[str, Any], source_path: str =
 
 
 __all__ = ["MonacaMissing", "PackageStatus", "import_monaca", "working_fps",
-           "to_core_settings", "working_motion", "roles", "keyposes", "KeyposeStep",
+           "to_core_settings", "conversion", "working_motion", "roles", "keyposes", "KeyposeStep",
            "contacts", "ContactStep", "viewpoint", "ViewStep", "convert"]

@@ -1,0 +1,70 @@
+"""The Blender add-on's steps without Blender (hosts/blender/monaca_blender/pipeline.py): each
+runs a monaca.Conversion only as far as it needs (issue 19) and returns what the whole
+conversion finds at that stage."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import monaca
+
+ROOT = Path(__file__).resolve().parents[2]
+if str(ROOT / "hosts" / "blender") not in sys.path:
+    sys.path.insert(0, str(ROOT / "hosts" / "blender"))
+
+from monaca_blender import pipeline  # noqa: E402  (bpy-free: the package imports no bpy)
+
+
+@pytest.fixture(scope="module")
+def motion() -> monaca.Motion:
+    return monaca.synthetic_clip(seconds=3.0)
+
+
+@pytest.fixture(scope="module")
+def whole(motion: monaca.Motion) -> monaca.ConversionResult:
+    return monaca.convert(motion)
+
+
+def test_keyposes_are_the_conversions(motion: monaca.Motion, whole: monaca.ConversionResult) -> None:
+    step = pipeline.keyposes(monaca, motion, {})
+    assert step.frames == list(whole.schedule.keyposes) and step.kinds == list(whole.schedule.keyposes_kind)
+    assert step.fps == 120.0 and len(step.speed) == motion.num_frames
+    np.testing.assert_array_equal(step.speed, whole.analysis.speed)
+    np.testing.assert_array_equal(step.filtered, whole.analysis.filtered_speed)
+    assert step.takes == whole.analysis.takes and step.defects == []
+    # the user's keys in the settings do not change what the step finds
+    assert pipeline.keyposes(monaca, motion, {"keyposes": {"frames": [0, 100, 360]}}).frames == step.frames
+    fixed = pipeline.keyposes(monaca, motion, {}, fixed=[200])
+    assert 200 in fixed.frames and fixed.kinds[fixed.frames.index(200)] == "fixed"
+
+
+def test_contacts_are_the_detected_ones(motion: monaca.Motion, whole: monaca.ConversionResult) -> None:
+    # the user's spans in the settings are left out: the step shows the detection
+    step = pipeline.contacts(monaca, motion, {"contacts": {"spans": [[[0, 5]], []]}}, {})
+    names = list(motion.joint_names)
+    roles = monaca.detect_roles(motion)
+    assert step.feet == [names[roles["left_ankle"]], names[roles["right_ankle"]]]
+    assert step.spans == [list(foot) for foot in whole.analysis.contacts] and step.fps == 120.0
+
+
+def test_viewpoint_is_the_conversions_cut_plan(motion: monaca.Motion, whole: monaca.ConversionResult) -> None:
+    keys = [int(k) for k in whole.schedule.keyposes]
+    step = pipeline.viewpoint(monaca, motion, {}, {}, keys)
+    assert len(step.cuts) == len(whole.schedule.cuts) and len(step.triangles) == motion.num_frames
+    assert step.cuts[0][0] == 0 and step.cuts[-1][1] == motion.num_frames - 1
+    for (first, last, camera), cut in zip(step.cuts, whole.schedule.cuts):
+        assert first <= last
+        np.testing.assert_allclose(camera["position"], cut.camera.position, rtol=1e-12)
+    # the user's camera: one cut over the clip, the camera as given
+    camera = {"position": [0.0, 1.0, 5.0], "target": [0.0, 1.0, 0.0]}
+    (cut,) = pipeline.viewpoint(monaca, motion, {"camera": camera}, {}, keys).cuts
+    assert cut[:2] == (0, motion.num_frames - 1)
+    np.testing.assert_allclose(cut[2]["position"], camera["position"])
+    # host face directions (a face bone) plan the cuts over the conversion's own analysis
+    face = np.tile([0.0, 0.0, 1.0], (motion.num_frames, 1))
+    with_face = pipeline.viewpoint(monaca, motion, {}, {}, keys, face_directions=face)
+    assert with_face.cuts and with_face.cuts[-1][1] == motion.num_frames - 1
