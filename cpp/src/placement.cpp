@@ -41,8 +41,9 @@ constexpr double kTableBudget = 1.5e6;
 constexpr double kBandFactor = 8.0;
 constexpr int kMaxBand = (1 << 14) - 1;  // offsets take 14 bits of a backpointer, the phase 2
 constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr double kSlack = 1e-12;
-constexpr double kInPlaceBytes = 256.0 * 1024.0;  // PlacementSolver::extend  // absolute slack on the windows (D̃ sums to about 1)
+constexpr double kSlack = 1e-12;  // absolute slack on the windows (D̃ sums to about 1)
+// A layer of at most this size is read in place by the next one (PlacementSolver::extend).
+constexpr double kInPlaceBytes = 256.0 * 1024.0;
 
 // 4-point Gauss–Legendre on [0, 1]: the curve models' segment lengths (a surrogate, exact to
 // a few 1e-4 on the smooth segments between two drawings; the verdict is the exact D's).
@@ -257,11 +258,13 @@ double PlacementSolver::surrogate(int fi, int fj) const {
         const __m128d dy = _mm_sub_pd(_mm_loadu_pd(&y_[j + q]), _mm_loadu_pd(&y_[i + q]));
         const __m128d fxi = _mm_loadu_pd(&fx_[i + q]), fxj = _mm_loadu_pd(&fx_[j + q]);
         const __m128d fyi = _mm_loadu_pd(&fy_[i + q]), fyj = _mm_loadu_pd(&fy_[j + q]);
-        const __m128d du = natural ? h2 : _mm_sqrt_pd(_mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy))));
+        // a and b scale with the segment's du (Catmull-Rom) or h²/6 (natural cubic).
+        const __m128d scale =
+            natural ? h2 : _mm_sqrt_pd(_mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy))));
         __m128d acc = _mm_setzero_pd();
         for (int g = 0; g < kGaussPoints; ++g) {
             const ModelPoint& k = natural ? kNaturalPoints[g] : kCatmullRomPoints[g];
-            const __m128d a = _mm_mul_pd(du, _mm_set1_pd(k.a)), b = _mm_mul_pd(du, _mm_set1_pd(k.b));
+            const __m128d a = _mm_mul_pd(scale, _mm_set1_pd(k.a)), b = _mm_mul_pd(scale, _mm_set1_pd(k.b));
             // The sums in lane_length's order: (c·Δ + a·f_i) + b·f_j, natural (Δ + a·f_i) + b·f_j.
             const __m128d cx = natural ? dx : _mm_mul_pd(_mm_set1_pd(k.c), dx);
             const __m128d cy = natural ? dy : _mm_mul_pd(_mm_set1_pd(k.c), dy);
@@ -623,9 +626,10 @@ void PlacementSolver::record_terminal() {
 }
 
 // by_end_[p][j·B + o] = cur_[p][(j − o − 1)·B + o]: the layer's states grouped by the frame
-// they end at, which is how the next layer reads them. Copied in tiles, so that both sides
-// stay in the cache (read one state at a time from cur_, the candidates of one j lie a row
-// apart each: a cache line and a page per state).
+// they end at, which is how the next layer reads them, for a layer larger than the caches
+// (extend). Copied in tiles, so that both sides stay in the cache (read one state at a time
+// from such a cur_, the candidates of one j lie a row apart each: a cache line and a page per
+// state).
 void PlacementSolver::index_by_end() {
     const std::size_t MB = static_cast<std::size_t>(M_) * B_;
     by_end_.resize(cur_.size());
