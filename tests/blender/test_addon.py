@@ -650,7 +650,7 @@ def test_errors_are_reports(addon, bpy_module, synthetic_bvh, monkeypatch):
     def boom(*_a, **_k):
         raise ZeroDivisionError("simulated failure")
 
-    monkeypatch.setattr(pipeline, "convert", boom)
+    monkeypatch.setattr(pipeline, "convert_cached", boom)
     _report_error(bpy, "convert", "ZeroDivisionError: simulated failure")
     assert arm.animation_data.action == source
     assert not [a for a in bpy.data.actions if a.get(io_blender.PROP_OUTPUT)]

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -68,3 +69,60 @@ def test_viewpoint_is_the_conversions_cut_plan(motion: monaca.Motion, whole: mon
     face = np.tile([0.0, 0.0, 1.0], (motion.num_frames, 1))
     with_face = pipeline.viewpoint(monaca, motion, {}, {}, keys, face_directions=face)
     assert with_face.cuts and with_face.cuts[-1][1] == motion.num_frames - 1
+
+
+def test_the_cached_conversion_reruns_only_the_stages_whose_settings_changed(motion: monaca.Motion) -> None:
+    """The operators' conversion (pipeline.convert_cached, issue 19: results cached per stage):
+    for the same source, a pose-editing setting re-runs pose editing and the output only, and
+    the result is a fresh conversion's to the bit; another source starts over."""
+    cache: dict = {}
+    pipeline.convert_cached(monaca, cache, "Scene", "source", motion, {})
+    c = cache["Scene"][1]
+    assert all(c.run_count(s) == 1 for s in monaca.Conversion.stage_names())
+    sj = {"pose_edit": {"twist_omission": False}}
+    cached = pipeline.convert_cached(monaca, cache, "Scene", "source", motion, sj)
+    assert cache["Scene"][1] is c
+    assert [c.run_count(s) for s in monaca.Conversion.stage_names()] == [1, 1, 1, 1, 1, 1, 2, 2]
+    fresh = monaca.convert(motion, monaca.Settings(sj))
+    assert cached.schedule.to_json() == fresh.schedule.to_json()
+    np.testing.assert_array_equal(cached.motion.rotations, fresh.motion.rotations)
+    np.testing.assert_array_equal(cached.motion.translations, fresh.motion.translations)
+    pipeline.convert_cached(monaca, cache, "Scene", "another source", motion, sj)
+    assert cache["Scene"][1] is not c
+    with pytest.raises(monaca.SettingsError, match="timing.koma"):
+        pipeline.convert_cached(monaca, cache, "Scene", "another source", motion, {"timing": {"koma": 9}})
+
+
+def test_a_running_conversion_is_not_shared(motion: monaca.Motion) -> None:
+    """A conversion the user cancelled runs on in its worker thread: while it runs it is not in
+    the cache, so a new run builds its own instead of changing the settings under it. Settings
+    the core rejects leave the cached stages as they were; a run that fails is not put back."""
+    cache: dict = {}
+    pipeline.convert_cached(monaca, cache, "Scene", "source", motion, {})
+    first = cache["Scene"][1]
+    seen: list = []
+
+    class Watched:
+        """monaca with Conversion.run wrapped to see the cache while a run is under way."""
+
+        Settings = monaca.Settings
+
+        class Conversion(monaca.Conversion):
+            def run(self, *a: Any, **k: Any) -> Any:
+                seen.append(dict(cache))
+                if fail:
+                    raise RuntimeError("simulated failure")
+                return super().run(*a, **k)
+
+    fail = False
+
+    pipeline.convert_cached(Watched, cache, "Scene", "other source", motion, {})
+    assert seen == [{}]
+    assert cache["Scene"][1] is not first
+    with pytest.raises(monaca.SettingsError):
+        pipeline.convert_cached(monaca, cache, "Scene", "other source", motion, {"timing": {"koma": 9}})
+    assert cache["Scene"][0] == "other source"
+    fail = True
+    with pytest.raises(RuntimeError, match="simulated"):
+        pipeline.convert_cached(Watched, cache, "Scene", "other source", motion, {"timing": {"koma": 3}})
+    assert "Scene" not in cache

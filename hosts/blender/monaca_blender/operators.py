@@ -30,6 +30,9 @@ from . import settings_table as st
 #: The last computed result per scene: (key, result). Kept in memory only (a reloaded file
 #: recomputes on Apply); the schedule itself is also stored in ``scene.monaca.schedule_json``.
 _RESULTS: Dict[str, Tuple[str, Any]] = {}
+#: Per scene: the source key and the monaca.Conversion whose stages the next conversion of the
+#: same source reuses (pipeline.convert_cached).
+_CONVERSIONS: Dict[str, Tuple[str, Any]] = {}
 
 
 def package():
@@ -161,6 +164,7 @@ def check_state(context, obj, action) -> bool:
     same_source = was.split("\x1f")[:2] == key.split("\x1f")[:2]
     props_mod.reset_state(props, keep_rate=same_source)
     _RESULTS.pop(context.scene.name, None)
+    _CONVERSIONS.pop(context.scene.name, None)
     return True
 
 
@@ -360,14 +364,29 @@ def face_directions(monaca, context, src: Source, sj) -> Optional[np.ndarray]:
     return view.face_directions_from_bone(work.world_rotations(), j, axis)
 
 
+def source_key(src: Source) -> str:
+    """Names the source motion and where it came from (not the settings): the cached
+    conversion's stages are reused while it stays the same."""
+    h = hashlib.sha1()
+    h.update(f"{src.obj.name}|{src.name}|{src.fps}|{src.frame_start}".encode())
+    h.update(np.ascontiguousarray(src.motion.rotations).tobytes())
+    h.update(np.ascontiguousarray(src.motion.translations).tobytes())
+    return h.hexdigest()
+
+
 def result_key(src: Source, sj) -> str:
     h = hashlib.sha1()
     h.update(json.dumps(sj, sort_keys=True, default=str).encode())
-    h.update(f"{src.obj.name}|{src.name}|{src.fps}|{src.frame_start}".encode())
-    h.update(np.ascontiguousarray(src.motion.rotations).tobytes())
-    tr = np.ascontiguousarray(src.motion.translations)
-    h.update(tr.tobytes())
+    h.update(source_key(src).encode())
     return h.hexdigest()
+
+
+def convert_result(monaca, scene: str, src: Source, sj):
+    """The conversion of ``src`` with ``sj`` through the scene's cached monaca.Conversion:
+    only the stages whose settings changed since its last run on this source run again.
+    Reads no bpy data (the modal operator calls it on its worker thread)."""
+    return pipeline.convert_cached(monaca, _CONVERSIONS, scene, source_key(src), src.motion, sj,
+                                   source_path=src.name)
 
 
 # ---------------------------------------------------------------------------------------
@@ -744,7 +763,7 @@ def compute(context, monaca, src: Source, *, automatic_keys: bool = False):
     hit = _RESULTS.get(context.scene.name)
     if hit is not None and hit[0] == key:
         return hit[1], sj
-    result = pipeline.convert(monaca, src.motion, sj, source_path=src.name)
+    result = convert_result(monaca, context.scene.name, src, sj)
     _RESULTS[context.scene.name] = (key, result)
     props = context.scene.monaca
     try:
@@ -957,10 +976,11 @@ class ConversionTask:
             result = hit[1]
         else:
             box: Dict[str, Any] = {}
+            scene = context.scene.name
 
             def work():
                 try:
-                    box["result"] = pipeline.convert(monaca, src.motion, sj, source_path=src.name)
+                    box["result"] = convert_result(monaca, scene, src, sj)
                 except BaseException as exc:  # handed to the main thread
                     box["error"] = exc
 
@@ -1274,3 +1294,4 @@ def unregister():
     for cls in reversed(CLASSES):
         bpy.utils.unregister_class(cls)
     _RESULTS.clear()
+    _CONVERSIONS.clear()

@@ -209,6 +209,30 @@ def viewpoint(monaca, motion, settings_json: Mapping[str, Any], role_overrides: 
                     tris, float(c.schedule.source.fps))
 
 
+def convert_cached(monaca, cache: Dict[str, Tuple[str, Any]], slot: str, source_key: str, motion,
+                   settings_json: Mapping[str, Any], source_path: str = ""):
+    """The whole conversion, as :func:`convert`, through the ``monaca.Conversion`` kept in
+    ``cache[slot]`` (issue 19: results cached per stage): for the same source (``source_key``
+    names the motion and where it came from, not the settings) only the stages whose settings
+    changed run again, e.g. a new pose-editing setting re-runs pose editing and the output,
+    not the key poses, cameras or in-betweens. Another source starts a new conversion. The
+    result is a copy, so the cached stages survive it.
+
+    The conversion is taken out of the cache while it runs and put back only when its run
+    succeeds: a run the user cancelled goes on in its worker thread, and a new run meanwhile
+    starts a conversion of its own instead of sharing one with it; a failed run is not kept."""
+    settings = to_core_settings(monaca, settings_json)
+    hit = cache.pop(slot, None)
+    if hit is not None and hit[0] == source_key:
+        c = hit[1]
+        c.set_settings(settings)
+    else:
+        c = monaca.Conversion(motion, settings, source_path=source_path)
+    c.run()
+    cache[slot] = (source_key, c)
+    return c.result()
+
+
 def convert(monaca, motion, settings_json: Mapping[str, Any], source_path: str = "", **extra):
     """The whole conversion (``monaca.convert``): a result with ``.schedule`` (a
     ``monaca.schedule.Schedule``) and ``.motion`` (at ``timing.fps_out``, one frame per output
@@ -237,4 +261,4 @@ def convert(monaca, motion, settings_json: Mapping[str, Any], source_path: str =
 
 __all__ = ["MonacaMissing", "PackageStatus", "import_monaca", "working_fps",
            "to_core_settings", "conversion", "working_motion", "roles", "keyposes", "KeyposeStep",
-           "contacts", "ContactStep", "viewpoint", "ViewStep", "convert"]
+           "contacts", "ContactStep", "viewpoint", "ViewStep", "convert_cached", "convert"]

@@ -142,6 +142,7 @@ def _character_changed(self, context) -> None:
         from . import operators  # noqa: PLC0415
 
         operators._RESULTS.pop(context.scene.name, None)
+        operators._CONVERSIONS.pop(context.scene.name, None)
     except Exception:
         pass
 
