@@ -1,10 +1,8 @@
 // Speed distribution, key poses and foot contacts (spec §3.1). Arrays in, arrays out; the
-// algorithms are in cpp/src/speed.cpp, keyposes.cpp and contacts.cpp. Settings cross as
-// plain dicts of the C++ field names, so the Python dataclasses in monaca/analysis.py take
-// their defaults from the C++ structs (one source of truth) and an unknown key is an error.
+// algorithms are in cpp/src/speed.cpp, keyposes.cpp and contacts.cpp. Settings cross as the
+// classes of stage_settings.cpp.
 #include "bindings.hpp"
 #include "repr.hpp"
-#include "settings_dict.hpp"
 
 #include "monaca/contacts.hpp"
 #include "monaca/keyposes.hpp"
@@ -18,10 +16,6 @@ using namespace monaca;
 using monaca_py::CArray;
 
 namespace {
-
-using monaca_py::copy_of;
-using monaca_py::reject_rest;
-using monaca_py::take;
 
 std::vector<double> doubles_1d(const py::handle& obj, const char* what) {
     CArray arr = CArray::ensure(obj);
@@ -53,31 +47,6 @@ EdgeMode edge_from_string(const std::string& s, const char* what) {
     if (s == "nearest") return EdgeMode::Nearest;
     throw SettingsError(what, "unknown edge mode '" + s + "'; expected 'reflect' or 'nearest'");
 }
-
-// --- settings <-> dict -------------------------------------------------------------------
-
-KeyposeSettings keypose_settings(const py::dict& in) {
-    py::dict d = copy_of(in);
-    KeyposeSettings s;
-    const std::string p = "keyposes.";
-    monaca_py::fill_from_dict(d, s, p);
-    // The T-pose guard's two rows are flat in the dict, as in the table.
-    take(d, "tpose_guard", s.tpose.enabled, p);
-    take(d, "tpose_ratio", s.tpose.ratio, p);
-    reject_rest(d, p);
-    return s;
-}
-
-monaca_py::AnyDict keypose_dict(const KeyposeSettings& s) {
-    monaca_py::AnyDict d = monaca_py::struct_dict(s);
-    d["tpose_guard"] = s.tpose.enabled;
-    d["tpose_ratio"] = s.tpose.ratio;
-    return d;
-}
-
-ContactSettings contact_settings(const py::dict& in) { return monaca_py::struct_from_dict<ContactSettings>(in, "contacts."); }
-
-monaca_py::AnyDict contact_dict(const ContactSettings& s) { return monaca_py::struct_dict(s); }
 
 monaca_py::AnyDict tpose_dict(const TposeCheck& c) {
     monaca_py::AnyDict d;
@@ -133,15 +102,6 @@ void bind_analysis(py::module_& m) {
         .def_readonly("rank", &KeyposeCandidate::rank)
         .def_readonly("selected", &KeyposeCandidate::selected)
         .def("__repr__", monaca_py::fields_repr({"frame", "strength", "relative_strength", "rank", "selected"}));
-    m.def("keypose_settings_defaults", [] { return keypose_dict(KeyposeSettings{}); });
-    m.def("contact_settings_defaults", [] { return contact_dict(ContactSettings{}); });
-    m.def(
-        "validate_keypose_settings",
-        [](const monaca_py::AnyDict& d) { keypose_settings(d).validate(); }, py::arg("settings"));
-    m.def(
-        "validate_contact_settings",
-        [](const monaca_py::AnyDict& d) { contact_settings(d).validate(); }, py::arg("settings"));
-
     m.def(
         "joint_displacements",
         [](const monaca_py::Positions2Dor3DArg& positions) -> monaca_py::Array<double, 0, 0> {
@@ -209,9 +169,8 @@ void bind_analysis(py::module_& m) {
 
     m.def(
         "select_keyposes",
-        [](const monaca_py::PositionsArg& positions, double fps, const monaca_py::AnyDict& settings,
+        [](const monaca_py::PositionsArg& positions, double fps, const KeyposeSettings& s,
            const std::vector<int>& fixed) {
-            const KeyposeSettings s = keypose_settings(settings);
             const auto arg = monaca_py::frames_joints_arg<Positions>(positions, 3, "positions");
             const Positions& p = arg.get();
             KeyposeResult r;
@@ -221,14 +180,13 @@ void bind_analysis(py::module_& m) {
             }
             return keypose_result(r);
         },
-        py::arg("positions"), py::arg("fps"), py::arg("settings") = py::dict(),
+        py::arg("positions"), py::arg("fps"), py::arg("settings") = KeyposeSettings{},
         py::arg("fixed") = std::vector<int>{});
 
     m.def(
         "select_keyposes_from_speed",
-        [](const monaca_py::FramesArg& speed, double fps, const monaca_py::AnyDict& settings,
+        [](const monaca_py::FramesArg& speed, double fps, const KeyposeSettings& s,
            const std::vector<int>& fixed) {
-            const KeyposeSettings s = keypose_settings(settings);
             const std::vector<double> v = doubles_1d(speed, "speed");
             KeyposeResult r;
             {
@@ -237,14 +195,13 @@ void bind_analysis(py::module_& m) {
             }
             return keypose_result(r);
         },
-        py::arg("speed"), py::arg("fps"), py::arg("settings") = py::dict(),
+        py::arg("speed"), py::arg("fps"), py::arg("settings") = KeyposeSettings{},
         py::arg("fixed") = std::vector<int>{});
 
     m.def(
         "foot_contacts",
         [](const monaca_py::PositionsArg& positions, double fps, double height, const std::vector<int>& feet,
-           const monaca_py::AnyDict& settings, int first_usable_frame) {
-            const ContactSettings s = contact_settings(settings);
+           const ContactSettings& s, int first_usable_frame) {
             const auto arg = monaca_py::frames_joints_arg<Positions>(positions, 3, "positions");
             const Positions& p = arg.get();
             std::vector<FootContacts> r;
@@ -266,7 +223,7 @@ void bind_analysis(py::module_& m) {
             return out;
         },
         py::arg("positions"), py::arg("fps"), py::arg("height"), py::arg("feet"),
-        py::arg("settings") = py::dict(), py::arg("first_usable_frame") = 0);
+        py::arg("settings") = ContactSettings{}, py::arg("first_usable_frame") = 0);
 
     m.def(
         "contact_spans",

@@ -1,10 +1,9 @@
 // Capture defects and extremes (spec §3.1, issues 16 and 20): the detectors take and return
 // dicts (Defect and Extreme are also bound, read-only, for a conversion's analysis); the
-// algorithms are in cpp/src/defects.cpp and extremes.cpp. Settings cross as dicts of the C++
-// field names with the defaults exposed, as in analysis.cpp.
+// algorithms are in cpp/src/defects.cpp and extremes.cpp. Settings cross as the classes of
+// stage_settings.cpp.
 #include "bindings.hpp"
 #include "repr.hpp"
-#include "settings_dict.hpp"
 
 #include "monaca/defects.hpp"
 #include "monaca/extremes.hpp"
@@ -59,20 +58,6 @@ monaca_py::AnyDict report_dict(const DefectReport& r) {
     return d;
 }
 
-using monaca_py::copy_of;
-using monaca_py::reject_rest;
-using monaca_py::take;
-
-DefectSettings defect_settings(const py::dict& in) { return monaca_py::struct_from_dict<DefectSettings>(in, "defects."); }
-
-monaca_py::AnyDict defect_defaults() { return monaca_py::struct_dict(DefectSettings{}); }
-
-ExtremeSettings extreme_settings(const py::dict& in) {
-    return monaca_py::struct_from_dict<ExtremeSettings>(in, "extremes.");
-}
-
-monaca_py::AnyDict extreme_defaults() { return monaca_py::struct_dict(ExtremeSettings{}); }
-
 monaca_py::DictList extreme_list(const std::vector<Extreme>& v) {
     monaca_py::DictList out;
     for (const Extreme& e : v) out.append(extreme_dict(e));
@@ -97,13 +82,10 @@ void bind_defects(py::module_& m) {
         .def_readonly("value", &Extreme::value)
         .def_readonly("selected", &Extreme::selected)
         .def("__repr__", monaca_py::fields_repr({"frame", "joint", "apex", "prominence", "value", "selected"}));
-    m.def("defect_settings_defaults", &defect_defaults);
-    m.def("extreme_settings_defaults", &extreme_defaults);
     m.def(
         "detect_defects",
         [](const Motion& motion, const monaca_py::PositionsArg& world, double height,
-           const monaca_py::AnyDict& settings, int first_frame) {
-            const DefectSettings s = defect_settings(settings);
+           const DefectSettings& s, int first_frame) {
             const auto arg = monaca_py::frames_joints_arg<Positions>(world, 3, "world");
             const Positions& p = arg.get();
             DefectReport r;
@@ -113,13 +95,12 @@ void bind_defects(py::module_& m) {
             }
             return report_dict(r);
         },
-        py::arg("motion"), py::arg("world"), py::arg("height"), py::arg("settings") = py::dict(),
+        py::arg("motion"), py::arg("world"), py::arg("height"), py::arg("settings") = DefectSettings{},
         py::arg("first_frame") = 0);
     m.def(
         "limb_extremes",
         [](const monaca_py::PositionsArg& world, double fps, double height, const std::vector<int>& limbs, int hips,
-           int first, int last, const monaca_py::AnyDict& settings) {
-            const ExtremeSettings s = extreme_settings(settings);
+           int first, int last, const ExtremeSettings& s) {
             const auto arg = monaca_py::frames_joints_arg<Positions>(world, 3, "world");
             const Positions& p = arg.get();
             std::vector<Extreme> r;
@@ -130,12 +111,11 @@ void bind_defects(py::module_& m) {
             return extreme_list(r);
         },
         py::arg("world"), py::arg("fps"), py::arg("height"), py::arg("limbs"), py::arg("hips"), py::arg("first"),
-        py::arg("last"), py::arg("settings") = py::dict());
+        py::arg("last"), py::arg("settings") = ExtremeSettings{});
     m.def(
         "root_apexes",
         [](const monaca_py::PositionsArg& world, double fps, double height, int hips, int first, int last,
-           const std::vector<std::vector<std::pair<int, int>>>& contact_spans, const monaca_py::AnyDict& settings) {
-            const ExtremeSettings s = extreme_settings(settings);
+           const std::vector<std::vector<std::pair<int, int>>>& contact_spans, const ExtremeSettings& s) {
             const auto arg = monaca_py::frames_joints_arg<Positions>(world, 3, "world");
             const Positions& p = arg.get();
             std::vector<FootContacts> contacts;
@@ -152,7 +132,7 @@ void bind_defects(py::module_& m) {
             return extreme_list(r);
         },
         py::arg("world"), py::arg("fps"), py::arg("height"), py::arg("hips"), py::arg("first"), py::arg("last"),
-        py::arg("contact_spans") = std::vector<std::vector<std::pair<int, int>>>{}, py::arg("settings") = py::dict());
+        py::arg("contact_spans") = std::vector<std::vector<std::pair<int, int>>>{}, py::arg("settings") = ExtremeSettings{});
     m.def(
         "peak_prominences",
         [](const std::vector<double>& x, const std::vector<int>& peaks) {

@@ -6,6 +6,7 @@
 namespace py = pybind11;
 
 void bind_errors(py::module_& m);
+void bind_stage_settings(py::module_& m);
 void bind_skeleton(py::module_& m);
 void bind_motion(py::module_& m);
 void bind_bvh(py::module_& m);
@@ -25,6 +26,7 @@ void bind_conversion(py::module_& m);
 PYBIND11_MODULE(_core, m) {
     m.doc() = "MoNACA C++ core (private; use the monaca package)";
     bind_errors(m);
+    bind_stage_settings(m);  // first: the functions below take these classes
     bind_skeleton(m);
     bind_motion(m);
     bind_bvh(m);

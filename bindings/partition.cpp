@@ -43,24 +43,6 @@ monaca_py::Array<double, 0> doubles_to_numpy(const std::vector<double>& v) {
 }  // namespace
 
 void bind_partition(py::module_& m) {
-    py::class_<InbetweenSettings>(m, "InbetweenSettings")
-        .def(py::init<>())
-        .def_property(
-            "curve", [](const InbetweenSettings& s) { return std::string(to_string(s.curve)); },
-            [](InbetweenSettings& s, const std::string& v) {
-                s.curve = curve_type_from_string(v, "inbetweens.curve");
-            })
-        .def_property(
-            "spacing", [](const InbetweenSettings& s) { return std::string(to_string(s.spacing)); },
-            [](InbetweenSettings& s, const std::string& v) { s.spacing = spacing_from_string(v); })
-        .def_readwrite("count", &InbetweenSettings::count)
-        .def_readwrite("dtw_threshold", &InbetweenSettings::dtw_threshold)
-        .def_readwrite("dtw_window", &InbetweenSettings::dtw_window)
-        .def_readwrite("max_adjacent_ratio", &InbetweenSettings::max_adjacent_ratio)
-        .def_readwrite("still_threshold", &InbetweenSettings::still_threshold)
-        .def_readwrite("even_tolerance", &InbetweenSettings::even_tolerance)
-        .def("validate", &InbetweenSettings::validate);
-
     py::class_<InbetweenResult>(m, "InbetweenResult")
         .def_property_readonly("frames", [](const InbetweenResult& r) { return ints_to_numpy(r.frames); })
         .def_property_readonly("inbetweens", [](const InbetweenResult& r) { return ints_to_numpy(r.inbetweens()); })

@@ -1,7 +1,7 @@
 // Pose editing and two-bone IK (spec §3.6). Arrays and plain dicts in and out; the
-// algorithms are in cpp/src/pose_edit.cpp and ik.cpp. Settings cross as dicts of the C++
-// field names so that monaca/pose_edit.py takes its defaults from the C++ struct (one source
-// of truth); an unknown key is an error naming it. Quaternions are (x, y, z, w).
+// algorithms are in cpp/src/pose_edit.cpp and ik.cpp. Settings cross as the classes of
+// stage_settings.cpp; a per-interval override as a dict whose unknown key is an error naming
+// it. Quaternions are (x, y, z, w).
 #include "bindings.hpp"
 #include "settings_dict.hpp"
 
@@ -30,12 +30,6 @@ void take_optional(py::dict& d, const char* key, std::optional<T>& field, const 
     T v{};
     if (take(d, key, v, prefix)) field = v;
 }
-
-PoseEditSettings settings_from(const py::dict& in) {
-    return monaca_py::struct_from_dict<PoseEditSettings>(in, "pose_edit.", "pose_edit");
-}
-
-monaca_py::AnyDict settings_dict(const PoseEditSettings& s) { return monaca_py::struct_dict(s); }
 
 PoseEditOverride override_from(const py::dict& in, std::size_t k) {
     py::dict d = copy_of(in);
@@ -111,10 +105,6 @@ std::vector<FrameRange> spans_from(const py::handle& obj, const std::string& wha
 }  // namespace
 
 void bind_pose_edit(py::module_& m) {
-    m.def("pose_edit_settings_defaults", [] { return settings_dict(PoseEditSettings{}); });
-    m.def(
-        "validate_pose_edit_settings", [](const monaca_py::AnyDict& d) { settings_from(d).validate(); },
-        py::arg("settings"));
     m.def("limb_names", [] {
         std::vector<std::string> v;
         for (int l = 0; l < kNumLimbs; ++l) v.emplace_back(to_string(static_cast<Limb>(l)));
@@ -165,7 +155,7 @@ void bind_pose_edit(py::module_& m) {
         [](const Motion& motion, const RoleMap& roles,
            const std::vector<std::tuple<int, int, bool>>& drawings,
            const py::typing::List<monaca_py::SpanList>& contacts,
-           const monaca_py::AnyDict& settings, const monaca_py::DictList& per_interval, double fps) {
+           const PoseEditSettings& s, const monaca_py::DictList& per_interval, double fps) {
             std::vector<DrawingRef> refs;
             refs.reserve(drawings.size());
             for (const auto& t : drawings) refs.push_back({std::get<0>(t), std::get<1>(t), std::get<2>(t)});
@@ -173,7 +163,6 @@ void bind_pose_edit(py::module_& m) {
                 throw SettingsError("foot_contacts", "expected two span lists (left foot, right foot)");
             std::array<std::vector<FrameRange>, 2> spans{spans_from(contacts[0], "foot_contacts[0]"),
                                                          spans_from(contacts[1], "foot_contacts[1]")};
-            const PoseEditSettings s = settings_from(settings);
             std::vector<PoseEditOverride> overrides;
             for (std::size_t k = 0; k < per_interval.size(); ++k)
                 overrides.push_back(override_from(per_interval[k].cast<py::dict>(), k));
@@ -206,7 +195,7 @@ void bind_pose_edit(py::module_& m) {
                 d["interval"] = ie.interval;
                 d["first_drawing"] = ie.first_drawing;
                 d["last_drawing"] = ie.last_drawing;
-                d["settings"] = settings_dict(ie.settings);
+                d["settings"] = ie.settings;
                 d["plan"] = plan_dict(ie.plan);
                 d["forced"] = ie.forced;
                 intervals.append(d);

@@ -1,7 +1,7 @@
 // Optimal viewpoint, cameras, projection and cuts (spec §3.2, §3.3). Arrays and dicts in,
 // arrays and dicts out; the algorithms are in cpp/src/view.cpp and cpp/src/cuts.cpp.
-// Settings and cameras cross as plain dicts of the C++ field names, so the Python
-// dataclasses in monaca/view.py take their defaults from the C++ structs.
+// Settings cross as the classes of stage_settings.cpp, cameras as plain dicts of the C++
+// field names (monaca/view.py's Camera takes its defaults from the C++ struct).
 #include "bindings.hpp"
 #include "settings_dict.hpp"
 
@@ -82,44 +82,6 @@ void take_vec3(py::dict& d, const char* key, Vec3& field, const std::string& pre
     PyDict_DelItemString(d.ptr(), key);
 }
 
-ViewSettings view_settings(const py::dict& in) {
-    py::dict d = copy_of(in);
-    ViewSettings s;
-    const std::string p = "view.";
-    take(d, "fov_deg", s.fov_deg, p);
-    take(d, "orthographic", s.orthographic, p);
-    take(d, "margin", s.margin, p);
-    reject_rest(d, p);
-    return s;
-}
-
-monaca_py::AnyDict view_dict(const ViewSettings& s) {
-    monaca_py::AnyDict d;
-    d["fov_deg"] = s.fov_deg;
-    d["orthographic"] = s.orthographic;
-    d["margin"] = s.margin;
-    return d;
-}
-
-CutSettings cut_settings(const py::dict& in) {
-    py::dict d = copy_of(in);
-    CutSettings s;
-    const std::string p = "cuts.";
-    take(d, "enabled", s.enabled, p);
-    take(d, "min_angle_deg", s.min_angle_deg, p);
-    take(d, "min_duration", s.min_duration, p);
-    reject_rest(d, p);
-    return s;
-}
-
-monaca_py::AnyDict cut_dict(const CutSettings& s) {
-    monaca_py::AnyDict d;
-    d["enabled"] = s.enabled;
-    d["min_angle_deg"] = s.min_angle_deg;
-    d["min_duration"] = s.min_duration;
-    return d;
-}
-
 Camera camera_from(const py::dict& in) {
     py::dict d = copy_of(in);
     Camera c;
@@ -181,15 +143,7 @@ AnyDict plan_dict(const CutPlan& plan) {
 }  // namespace monaca_py
 
 void bind_view(py::module_& m) {
-    m.def("view_settings_defaults", [] { return view_dict(ViewSettings{}); });
-    m.def("cut_settings_defaults", [] { return cut_dict(CutSettings{}); });
     m.def("camera_defaults", [] { return camera_dict(Camera{}); });
-    m.def(
-        "validate_view_settings", [](const monaca_py::AnyDict& d) { view_settings(d).validate(); },
-        py::arg("settings"));
-    m.def(
-        "validate_cut_settings", [](const monaca_py::AnyDict& d) { cut_settings(d).validate(); },
-        py::arg("settings"));
     m.def(
         "validate_camera", [](const monaca_py::AnyDict& d) { camera_from(d).validate(); }, py::arg("camera"));
 
@@ -294,10 +248,9 @@ void bind_view(py::module_& m) {
     m.def(
         "fit_camera",
         [](const monaca_py::PositionsArg& positions, const RoleMap& roles, const monaca_py::Vec3Arg& view,
-           double height, int first, const monaca_py::OptionalInt& last, const monaca_py::AnyDict& settings) {
+           double height, int first, const monaca_py::OptionalInt& last, const ViewSettings& s) {
             const auto arg = positions_from(positions);
             const Positions& p = arg.get();
-            const ViewSettings s = view_settings(settings);
             const Vec3 v = vec3_from(view, "view");
             const FrameRange r{first, last.is_none() ? p.num_frames - 1 : last.cast<int>()};
             Camera c;
@@ -308,7 +261,7 @@ void bind_view(py::module_& m) {
             return camera_dict(c);
         },
         py::arg("positions"), py::arg("roles"), py::arg("view"), py::arg("height"),
-        py::arg("first") = 0, py::arg("last") = py::none(), py::arg("settings") = py::dict());
+        py::arg("first") = 0, py::arg("last") = py::none(), py::arg("settings") = ViewSettings{});
 
     m.def(
         "project",
@@ -337,13 +290,11 @@ void bind_view(py::module_& m) {
     m.def(
         "plan_cuts",
         [](const monaca_py::PositionsArg& positions, const RoleMap& roles, const monaca_py::FramesArg& speed,
-           const std::vector<int>& keyposes, double fps, double height, const monaca_py::AnyDict& cuts,
-           const monaca_py::AnyDict& view, const monaca_py::OptionalFrames3Arg& face) {
+           const std::vector<int>& keyposes, double fps, double height, const CutSettings& cs,
+           const ViewSettings& vs, const monaca_py::OptionalFrames3Arg& face) {
             const auto arg = positions_from(positions);
             const Positions& p = arg.get();
             const std::vector<double> s = doubles_1d(speed, "speed");
-            const CutSettings cs = cut_settings(cuts);
-            const ViewSettings vs = view_settings(view);
             const std::vector<Vec3> f =
                 face.is_none() ? std::vector<Vec3>{} : vec3s_from(face, "face_directions");
             CutPlan plan;
@@ -354,8 +305,8 @@ void bind_view(py::module_& m) {
             return monaca_py::plan_dict(plan);
         },
         py::arg("positions"), py::arg("roles"), py::arg("speed"), py::arg("keyposes"),
-        py::arg("fps"), py::arg("height"), py::arg("cuts") = py::dict(),
-        py::arg("view") = py::dict(), py::arg("face_directions") = py::none());
+        py::arg("fps"), py::arg("height"), py::arg("cuts") = CutSettings{},
+        py::arg("view") = ViewSettings{}, py::arg("face_directions") = py::none());
 
     m.def(
         "single_camera_plan",

@@ -265,6 +265,8 @@ template void check_rows(const PoseEditSettings&);
 
 }  // namespace detail
 
+void TimingSettings::validate() const { detail::check_rows(*this); }
+
 void Settings::validate() const {
     // Scalars: the table's ranges (a value set directly in C++ is checked here too).
     for (const Field& f : fields()) {
@@ -279,6 +281,7 @@ void Settings::validate() const {
     cuts.validate();
     inbetweens.validate();
     fast.validate();
+    timing.validate();
     pose_edit.validate();
     if (camera) camera->validate();
     for (std::size_t i = 0; i < intervals.size(); ++i) {

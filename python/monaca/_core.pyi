@@ -6,7 +6,905 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Analysis', 'Conversion', 'Curve2D', 'Curve3D', 'Defect', 'Extreme', 'FastMotionResult', 'InbetweenResult', 'InbetweenSettings', 'KeyposeCandidate', 'MORISHIMA_MAX_FRAMES', 'Motion', 'ROBERTS_MAX_FRAMES', 'RoleMap', 'Skeleton', 'StageTime', 'ViewAnalysis', 'adjacent_ratio', 'analyse_views', 'apply_fast_motion', 'camera_defaults', 'character_height', 'choose_inbetweens', 'contact_settings_defaults', 'contact_spans', 'convert', 'count_inbetweens', 'cut_settings_defaults', 'defect_settings_defaults', 'detect_defects', 'detect_roles', 'detect_tpose_frame', 'downsample_frames', 'dtw_distance', 'edit_drawings', 'extreme_settings_defaults', 'face_directions', 'face_directions_from_bone', 'fastest_frame', 'fit_camera', 'foot_contacts', 'format_bvh', 'format_gltf', 'gaussian_lowpass', 'imaginary_line', 'interval_speed', 'joint_displacements', 'joint_entropy', 'joint_weighting', 'joint_weights', 'key_out_frames', 'keypose_settings_defaults', 'limb_extremes', 'limb_names', 'measure_inbetweens', 'morishima_inbetweens', 'morishima_objective', 'morishima_pose_distance', 'name_tokens', 'normalize_schedule', 'normalize_settings', 'optimal_view', 'parse_bvh', 'partition_even', 'partition_tsume', 'peak_prominences', 'plan_cuts', 'plan_interval_twist', 'pose_edit_settings_defaults', 'project', 'read_bvh', 'read_gltf', 'read_schedule_text', 'rebuild_error', 'rebuild_trajectories', 'roberts_error_table', 'roberts_inbetweens', 'roberts_keyframes', 'roberts_segment_error', 'roberts_selection_error', 'role_names', 'root_apexes', 'schedule_id', 'segment_distances', 'select_keyposes', 'select_keyposes_from_speed', 'setting_infos', 'single_camera_plan', 'spacing_conditions', 'speed_distribution', 'torso_twist', 'two_bone_ik', 'validate_camera', 'validate_contact_settings', 'validate_cut_settings', 'validate_keypose_settings', 'validate_pose_edit_settings', 'validate_view_settings', 'view_score', 'view_settings_defaults', 'write_bvh', 'write_file_atomic', 'write_file_text_atomic', 'write_gltf']
+__all__: list[str] = ['Analysis', 'ContactSettings', 'Conversion', 'Curve2D', 'Curve3D', 'CutSettings', 'Defect', 'DefectSettings', 'Extreme', 'ExtremeSettings', 'FastMotionResult', 'FastMotionSettings', 'InbetweenResult', 'InbetweenSettings', 'KeyposeCandidate', 'KeyposeSettings', 'MORISHIMA_MAX_FRAMES', 'Motion', 'PoseEditSettings', 'ROBERTS_MAX_FRAMES', 'RoleMap', 'Skeleton', 'StageTime', 'TimingSettings', 'ViewAnalysis', 'ViewSettings', 'adjacent_ratio', 'analyse_views', 'apply_fast_motion', 'camera_defaults', 'character_height', 'choose_inbetweens', 'contact_spans', 'convert', 'count_inbetweens', 'detect_defects', 'detect_roles', 'detect_tpose_frame', 'downsample_frames', 'dtw_distance', 'edit_drawings', 'face_directions', 'face_directions_from_bone', 'fastest_frame', 'fit_camera', 'foot_contacts', 'format_bvh', 'format_gltf', 'gaussian_lowpass', 'imaginary_line', 'interval_speed', 'joint_displacements', 'joint_entropy', 'joint_weighting', 'joint_weights', 'key_out_frames', 'limb_extremes', 'limb_names', 'measure_inbetweens', 'morishima_inbetweens', 'morishima_objective', 'morishima_pose_distance', 'name_tokens', 'normalize_schedule', 'normalize_settings', 'optimal_view', 'parse_bvh', 'partition_even', 'partition_tsume', 'peak_prominences', 'plan_cuts', 'plan_interval_twist', 'project', 'read_bvh', 'read_gltf', 'read_schedule_text', 'rebuild_error', 'rebuild_trajectories', 'roberts_error_table', 'roberts_inbetweens', 'roberts_keyframes', 'roberts_segment_error', 'roberts_selection_error', 'role_names', 'root_apexes', 'schedule_id', 'segment_distances', 'select_keyposes', 'select_keyposes_from_speed', 'setting_infos', 'single_camera_plan', 'spacing_conditions', 'speed_distribution', 'torso_twist', 'two_bone_ik', 'validate_camera', 'view_score', 'write_bvh', 'write_file_atomic', 'write_file_text_atomic', 'write_gltf']
+class KeyposeSettings:
+    """
+    Settings of key pose selection (keyposes.*, paper §4.1); times in seconds.
+    """
+    __hash__: typing.ClassVar[None] = None
+    @staticmethod
+    def field_names() -> list[str]:
+        """
+        The fields' names, in the settings table's order.
+        """
+    @staticmethod
+    def setting_name(field: str) -> str:
+        """
+        The setting's name in the table, monaca.Settings and the JSON ("keyposes.window").
+        """
+    def __copy__(self) -> KeyposeSettings:
+        ...
+    def __deepcopy__(self, memo: dict[str, typing.Any]) -> KeyposeSettings:
+        ...
+    def __eq__(self, other: typing.Any) -> bool:
+        """
+        Equal when every field is.
+        """
+    def __getstate__(self) -> dict[str, typing.Any]:
+        ...
+    def __init__(self, *, count: int = -1, filter_sigma: float = 0.05, filter_edge: str = 'reflect', window: float = 1.0, min_separation: float = 0.25, depth_threshold: float = 0.03, tpose_guard: bool = True, tpose_ratio: float = 10.0) -> None:
+        """
+        Every field by keyword; the others keep their defaults. A name that is no field, or a value of the wrong type, raises SettingsError naming it; ranges are checked by validate().
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: dict[str, typing.Any]) -> None:
+        ...
+    def replace(self, *, count: int = ..., filter_sigma: float = ..., filter_edge: str = ..., window: float = ..., min_separation: float = ..., depth_threshold: float = ..., tpose_guard: bool = ..., tpose_ratio: float = ...) -> KeyposeSettings:
+        """
+        A copy with the given fields changed (as dataclasses.replace); the fields not given keep this instance's values.
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        """
+        The fields by name (choices as their names).
+        """
+    def validate(self) -> None:
+        """
+        Raises SettingsError naming the first setting outside its range, and the range.
+        """
+    @property
+    def count(self) -> int:
+        """
+        automatic key poses besides the first and last frame; -1 = from the valley depths. Range [-1, 1e+06]. (paper §4.1)
+        """
+    @count.setter
+    def count(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def depth_threshold(self) -> float:
+        """
+        default count: candidates at least this deep, relative to the filtered speed's robust range. Range [0, 1]. (spec §3.1)
+        """
+    @depth_threshold.setter
+    def depth_threshold(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def filter_edge(self) -> str:
+        """
+        how the speed's low-pass extends the clip past its ends (scipy.ndimage's modes). (spec §3.1) One of 'reflect', 'nearest'.
+        """
+    @filter_edge.setter
+    def filter_edge(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def filter_sigma(self) -> float:
+        """
+        filter strength: sigma of the zero-phase Gaussian low-pass of the speed, seconds. Range [0, 2] s. (paper §4.1)
+        """
+    @filter_sigma.setter
+    def filter_sigma(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def min_separation(self) -> float:
+        """
+        minimum time between two key poses, seconds. Range [0, 10] s. (spec §3.1)
+        """
+    @min_separation.setter
+    def min_separation(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def tpose_guard(self) -> bool:
+        """
+        detect and exclude a synthetic T-pose first frame. (spec §3.1)
+        """
+    @tpose_guard.setter
+    def tpose_guard(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def tpose_ratio(self) -> float:
+        """
+        T-pose guard: frame-1 speed spike relative to the clip's 95th percentile. Range [2, 1e+06]. (spec §3.1)
+        """
+    @tpose_ratio.setter
+    def tpose_ratio(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def window(self) -> float:
+        """
+        valley-depth window +-W, seconds. Range [0.01, 10] s. (paper §4.1)
+        """
+    @window.setter
+    def window(self, arg1: typing.Any) -> None:
+        ...
+class ExtremeSettings:
+    """
+    Settings of the extremes (keyposes.extremes, keyposes.extreme_prominence, …); prominences in character heights H, times in seconds.
+    """
+    __hash__: typing.ClassVar[None] = None
+    @staticmethod
+    def field_names() -> list[str]:
+        """
+        The fields' names, in the settings table's order.
+        """
+    @staticmethod
+    def setting_name(field: str) -> str:
+        """
+        The setting's name in the table, monaca.Settings and the JSON ("keyposes.window").
+        """
+    def __copy__(self) -> ExtremeSettings:
+        ...
+    def __deepcopy__(self, memo: dict[str, typing.Any]) -> ExtremeSettings:
+        ...
+    def __eq__(self, other: typing.Any) -> bool:
+        """
+        Equal when every field is.
+        """
+    def __getstate__(self) -> dict[str, typing.Any]:
+        ...
+    def __init__(self, *, enabled: bool = True, prominence: float = 0.15, separation: float = 0.3, apex_prominence: float = 0.03, contact_keys: bool = False) -> None:
+        """
+        Every field by keyword; the others keep their defaults. A name that is no field, or a value of the wrong type, raises SettingsError naming it; ranges are checked by validate().
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: dict[str, typing.Any]) -> None:
+        ...
+    def replace(self, *, enabled: bool = ..., prominence: float = ..., separation: float = ..., apex_prominence: float = ..., contact_keys: bool = ...) -> ExtremeSettings:
+        """
+        A copy with the given fields changed (as dataclasses.replace); the fields not given keep this instance's values.
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        """
+        The fields by name (choices as their names).
+        """
+    def validate(self) -> None:
+        """
+        Raises SettingsError naming the first setting outside its range, and the range.
+        """
+    @property
+    def apex_prominence(self) -> float:
+        """
+        jump apex: prominence of the hips' height with both feet off the ground, character heights. Range [0.001, 10] H. (issue 20)
+        """
+    @apex_prominence.setter
+    def apex_prominence(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def contact_keys(self) -> bool:
+        """
+        foot landings (contact starts) join the key poses. (issue 20)
+        """
+    @contact_keys.setter
+    def contact_keys(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def enabled(self) -> bool:
+        """
+        limb extremes (hand or foot farthest from the hips) and jump apexes join the key poses. (issue 20)
+        """
+    @enabled.setter
+    def enabled(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def prominence(self) -> float:
+        """
+        limb extreme: prominence of the hand's or foot's distance from the hips, character heights. Range [0.01, 10] H. (issue 20)
+        """
+    @prominence.setter
+    def prominence(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def separation(self) -> float:
+        """
+        limb extremes of one limb at least this far apart, seconds. Range [0, 10] s. (issue 20)
+        """
+    @separation.setter
+    def separation(self, arg1: typing.Any) -> None:
+        ...
+class DefectSettings:
+    """
+    Settings of the capture-defect detection (defects.*).
+    """
+    __hash__: typing.ClassVar[None] = None
+    @staticmethod
+    def field_names() -> list[str]:
+        """
+        The fields' names, in the settings table's order.
+        """
+    @staticmethod
+    def setting_name(field: str) -> str:
+        """
+        The setting's name in the table, monaca.Settings and the JSON ("keyposes.window").
+        """
+    def __copy__(self) -> DefectSettings:
+        ...
+    def __deepcopy__(self, memo: dict[str, typing.Any]) -> DefectSettings:
+        ...
+    def __eq__(self, other: typing.Any) -> bool:
+        """
+        Equal when every field is.
+        """
+    def __getstate__(self) -> dict[str, typing.Any]:
+        ...
+    def __init__(self, *, spikes: bool = True, seams: bool = True, frozen: bool = True, jump_mads: float = 10.0, jump_speed: float = 20.0, spike_max_duration: float = 0.1, frozen_min_duration: float = 0.1, frozen_tolerance: float = 1e-06) -> None:
+        """
+        Every field by keyword; the others keep their defaults. A name that is no field, or a value of the wrong type, raises SettingsError naming it; ranges are checked by validate().
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: dict[str, typing.Any]) -> None:
+        ...
+    def replace(self, *, spikes: bool = ..., seams: bool = ..., frozen: bool = ..., jump_mads: float = ..., jump_speed: float = ..., spike_max_duration: float = ..., frozen_min_duration: float = ..., frozen_tolerance: float = ...) -> DefectSettings:
+        """
+        A copy with the given fields changed (as dataclasses.replace); the fields not given keep this instance's values.
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        """
+        The fields by name (choices as their names).
+        """
+    def validate(self) -> None:
+        """
+        Raises SettingsError naming the first setting outside its range, and the range.
+        """
+    @property
+    def frozen(self) -> bool:
+        """
+        detect frozen spans (a repeated pose) and hold one drawing over each. (issue 16)
+        """
+    @frozen.setter
+    def frozen(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def frozen_min_duration(self) -> float:
+        """
+        shortest frozen span, seconds. Range [0.01, 60] s. (issue 16)
+        """
+    @frozen_min_duration.setter
+    def frozen_min_duration(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def frozen_tolerance(self) -> float:
+        """
+        frozen: no joint moves more than this per working frame, character heights. Range [0, 0.01] H. (issue 16)
+        """
+    @frozen_tolerance.setter
+    def frozen_tolerance(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def jump_mads(self) -> float:
+        """
+        a jump: a joint's displacement this many robust deviations (1.4826 MAD) above its median. Range [1, 1e+06]. (issue 16)
+        """
+    @jump_mads.setter
+    def jump_mads(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def jump_speed(self) -> float:
+        """
+        a jump: and faster than this, character heights per second. Range [0.1, 1e+06] H/s. (issue 16)
+        """
+    @jump_speed.setter
+    def jump_speed(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def seams(self) -> bool:
+        """
+        detect seams of spliced takes (a jump, a synthetic T-pose) and convert each take on its own. (issue 16)
+        """
+    @seams.setter
+    def seams(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def spike_max_duration(self) -> float:
+        """
+        longest spike (a jump out and back), seconds. Range [0.005, 2] s. (issue 16)
+        """
+    @spike_max_duration.setter
+    def spike_max_duration(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def spikes(self) -> bool:
+        """
+        detect glitch frames and repair them by interpolation. (issue 16)
+        """
+    @spikes.setter
+    def spikes(self, arg1: typing.Any) -> None:
+        ...
+class ContactSettings:
+    """
+    Settings of foot contact detection (contacts.*); distances in character heights H, times in seconds.
+    """
+    __hash__: typing.ClassVar[None] = None
+    @staticmethod
+    def field_names() -> list[str]:
+        """
+        The fields' names, in the settings table's order.
+        """
+    @staticmethod
+    def setting_name(field: str) -> str:
+        """
+        The setting's name in the table, monaca.Settings and the JSON ("keyposes.window").
+        """
+    def __copy__(self) -> ContactSettings:
+        ...
+    def __deepcopy__(self, memo: dict[str, typing.Any]) -> ContactSettings:
+        ...
+    def __eq__(self, other: typing.Any) -> bool:
+        """
+        Equal when every field is.
+        """
+    def __getstate__(self) -> dict[str, typing.Any]:
+        ...
+    def __init__(self, *, speed_threshold: float = 0.2, height_tolerance: float = 0.1, low_percentile: float = 5.0, filter_sigma: float = 0.02, max_gap: float = 0.05, min_duration: float = 0.1) -> None:
+        """
+        Every field by keyword; the others keep their defaults. A name that is no field, or a value of the wrong type, raises SettingsError naming it; ranges are checked by validate().
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: dict[str, typing.Any]) -> None:
+        ...
+    def replace(self, *, speed_threshold: float = ..., height_tolerance: float = ..., low_percentile: float = ..., filter_sigma: float = ..., max_gap: float = ..., min_duration: float = ...) -> ContactSettings:
+        """
+        A copy with the given fields changed (as dataclasses.replace); the fields not given keep this instance's values.
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        """
+        The fields by name (choices as their names).
+        """
+    def validate(self) -> None:
+        """
+        Raises SettingsError naming the first setting outside its range, and the range.
+        """
+    @property
+    def filter_sigma(self) -> float:
+        """
+        sigma of the low-pass of the foot speed before the threshold, seconds; 0 = none. Range [0, 1] s. (paper §6 (B))
+        """
+    @filter_sigma.setter
+    def filter_sigma(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def height_tolerance(self) -> float:
+        """
+        foot contact within this height above the foot's low level, character heights. Range [0, 1] H. (paper §6 (B))
+        """
+    @height_tolerance.setter
+    def height_tolerance(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def low_percentile(self) -> float:
+        """
+        the foot's low level: this percentile of its height over the usable frames. Range [0, 50] %. (paper §6 (B))
+        """
+    @low_percentile.setter
+    def low_percentile(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def max_gap(self) -> float:
+        """
+        gaps of at most this between two contact spans are filled, seconds. Range [0, 10] s. (paper §6 (B))
+        """
+    @max_gap.setter
+    def max_gap(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def min_duration(self) -> float:
+        """
+        shortest contact span kept, seconds. Range [0, 10] s. (paper §6 (B))
+        """
+    @min_duration.setter
+    def min_duration(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def speed_threshold(self) -> float:
+        """
+        foot contact below this speed, character heights per second. Range [0, 10] H/s. (paper §6 (B))
+        """
+    @speed_threshold.setter
+    def speed_threshold(self, arg1: typing.Any) -> None:
+        ...
+class ViewSettings:
+    """
+    Settings of the automatic camera (view.*).
+    """
+    __hash__: typing.ClassVar[None] = None
+    @staticmethod
+    def field_names() -> list[str]:
+        """
+        The fields' names, in the settings table's order.
+        """
+    @staticmethod
+    def setting_name(field: str) -> str:
+        """
+        The setting's name in the table, monaca.Settings and the JSON ("keyposes.window").
+        """
+    def __copy__(self) -> ViewSettings:
+        ...
+    def __deepcopy__(self, memo: dict[str, typing.Any]) -> ViewSettings:
+        ...
+    def __eq__(self, other: typing.Any) -> bool:
+        """
+        Equal when every field is.
+        """
+    def __getstate__(self) -> dict[str, typing.Any]:
+        ...
+    def __init__(self, *, fov_deg: float = 40.0, orthographic: bool = False, margin: float = 0.1) -> None:
+        """
+        Every field by keyword; the others keep their defaults. A name that is no field, or a value of the wrong type, raises SettingsError naming it; ranges are checked by validate().
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: dict[str, typing.Any]) -> None:
+        ...
+    def replace(self, *, fov_deg: float = ..., orthographic: bool = ..., margin: float = ...) -> ViewSettings:
+        """
+        A copy with the given fields changed (as dataclasses.replace); the fields not given keep this instance's values.
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        """
+        The fields by name (choices as their names).
+        """
+    def validate(self) -> None:
+        """
+        Raises SettingsError naming the first setting outside its range, and the range.
+        """
+    @property
+    def fov_deg(self) -> float:
+        """
+        camera angle of view across the shorter side, degrees. Range [1, 170] deg. (paper §4.2)
+        """
+    @fov_deg.setter
+    def fov_deg(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def margin(self) -> float:
+        """
+        framing margin around the character, character heights. Range [0, 10] H. (paper §4.2)
+        """
+    @margin.setter
+    def margin(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def orthographic(self) -> bool:
+        """
+        orthographic instead of perspective projection. (paper §4.2)
+        """
+    @orthographic.setter
+    def orthographic(self, arg1: typing.Any) -> None:
+        ...
+class CutSettings:
+    """
+    Settings of the cut planner (cuts.*).
+    """
+    __hash__: typing.ClassVar[None] = None
+    @staticmethod
+    def field_names() -> list[str]:
+        """
+        The fields' names, in the settings table's order.
+        """
+    @staticmethod
+    def setting_name(field: str) -> str:
+        """
+        The setting's name in the table, monaca.Settings and the JSON ("keyposes.window").
+        """
+    def __copy__(self) -> CutSettings:
+        ...
+    def __deepcopy__(self, memo: dict[str, typing.Any]) -> CutSettings:
+        ...
+    def __eq__(self, other: typing.Any) -> bool:
+        """
+        Equal when every field is.
+        """
+    def __getstate__(self) -> dict[str, typing.Any]:
+        ...
+    def __init__(self, *, enabled: bool = True, min_angle_deg: float = 30.0, min_duration: float = 1.0) -> None:
+        """
+        Every field by keyword; the others keep their defaults. A name that is no field, or a value of the wrong type, raises SettingsError naming it; ranges are checked by validate().
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: dict[str, typing.Any]) -> None:
+        ...
+    def replace(self, *, enabled: bool = ..., min_angle_deg: float = ..., min_duration: float = ...) -> CutSettings:
+        """
+        A copy with the given fields changed (as dataclasses.replace); the fields not given keep this instance's values.
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        """
+        The fields by name (choices as their names).
+        """
+    def validate(self) -> None:
+        """
+        Raises SettingsError naming the first setting outside its range, and the range.
+        """
+    @property
+    def enabled(self) -> bool:
+        """
+        plan cuts across viewpoints (Algorithm 3); off = one camera. (paper §5.5)
+        """
+    @enabled.setter
+    def enabled(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def min_angle_deg(self) -> float:
+        """
+        adjacent cuts differ by at least this, degrees. Range [0, 180] deg. (paper §5.5)
+        """
+    @min_angle_deg.setter
+    def min_angle_deg(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def min_duration(self) -> float:
+        """
+        shortest cut tau, seconds. Range [0, 3600] s. (paper §5.5)
+        """
+    @min_duration.setter
+    def min_duration(self, arg1: typing.Any) -> None:
+        ...
+class InbetweenSettings:
+    """
+    Settings of the in-between stage (inbetweens.*, paper §5.1-5.3).
+    """
+    __hash__: typing.ClassVar[None] = None
+    @staticmethod
+    def field_names() -> list[str]:
+        """
+        The fields' names, in the settings table's order.
+        """
+    @staticmethod
+    def setting_name(field: str) -> str:
+        """
+        The setting's name in the table, monaca.Settings and the JSON ("keyposes.window").
+        """
+    def __copy__(self) -> InbetweenSettings:
+        ...
+    def __deepcopy__(self, memo: dict[str, typing.Any]) -> InbetweenSettings:
+        ...
+    def __eq__(self, other: typing.Any) -> bool:
+        """
+        Equal when every field is.
+        """
+    def __getstate__(self) -> dict[str, typing.Any]:
+        ...
+    def __init__(self, *, curve: str = 'catmull_rom', spacing: str = 'tsume', count: int = -1, dtw_threshold: float = 0.005, dtw_window: int = 0, max_adjacent_ratio: float = 3.0, still_threshold: float = 0.001, even_tolerance: float = 0.1) -> None:
+        """
+        Every field by keyword; the others keep their defaults. A name that is no field, or a value of the wrong type, raises SettingsError naming it; ranges are checked by validate().
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: dict[str, typing.Any]) -> None:
+        ...
+    def replace(self, *, curve: str = ..., spacing: str = ..., count: int = ..., dtw_threshold: float = ..., dtw_window: int = ..., max_adjacent_ratio: float = ..., still_threshold: float = ..., even_tolerance: float = ...) -> InbetweenSettings:
+        """
+        A copy with the given fields changed (as dataclasses.replace); the fields not given keep this instance's values.
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        """
+        The fields by name (choices as their names).
+        """
+    def validate(self) -> None:
+        """
+        Raises SettingsError naming the first setting outside its range, and the range.
+        """
+    @property
+    def count(self) -> int:
+        """
+        in-betweens per key interval; -1 = automatic by the DTW threshold. Range [-1, 100000]. (spec §3.5)
+        """
+    @count.setter
+    def count(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def curve(self) -> str:
+        """
+        trajectory curve through the chosen frames (paper §5.1). (paper §5.1) One of 'natural_cubic', 'catmull_rom', 'linear'.
+        """
+    @curve.setter
+    def curve(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def dtw_threshold(self) -> float:
+        """
+        automatic count: add in-betweens until the DTW error is below this, character heights. Range [1e-06, 1] H. (spec §3.5)
+        """
+    @dtw_threshold.setter
+    def dtw_threshold(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def dtw_window(self) -> int:
+        """
+        automatic count: Sakoe-Chiba band of the DTW, frames; 0 = exact. Range [0, 100000] frames. (spec §3.5)
+        """
+    @dtw_window.setter
+    def dtw_window(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def even_tolerance(self) -> float:
+        """
+        even spacing: segments count as equal when max D <= (1 + this) min D. Range [0.001, 1]. (spec §3.5)
+        """
+    @even_tolerance.setter
+    def even_tolerance(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def max_adjacent_ratio(self) -> float:
+        """
+        Eq. (2) 'not extreme': largest ratio of adjacent segment distances. Range [1, 1000]. (paper §5.2 Eq. (2))
+        """
+    @max_adjacent_ratio.setter
+    def max_adjacent_ratio(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def spacing(self) -> str:
+        """
+        tsume-wari (tight near the keys) or kin-tou-wari (even). (paper §5.2) One of 'tsume', 'even'.
+        """
+    @spacing.setter
+    def spacing(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def still_threshold(self) -> float:
+        """
+        an interval whose every joint's 2D path is at most this is still (no in-between), character heights. Range [0, 1] H. (spec §3.5)
+        """
+    @still_threshold.setter
+    def still_threshold(self, arg1: typing.Any) -> None:
+        ...
+class FastMotionSettings:
+    """
+    Settings of the fast-motion techniques (fast.*, paper §5.3).
+    """
+    __hash__: typing.ClassVar[None] = None
+    @staticmethod
+    def field_names() -> list[str]:
+        """
+        The fields' names, in the settings table's order.
+        """
+    @staticmethod
+    def setting_name(field: str) -> str:
+        """
+        The setting's name in the table, monaca.Settings and the JSON ("keyposes.window").
+        """
+    def __copy__(self) -> FastMotionSettings:
+        ...
+    def __deepcopy__(self, memo: dict[str, typing.Any]) -> FastMotionSettings:
+        ...
+    def __eq__(self, other: typing.Any) -> bool:
+        """
+        Equal when every field is.
+        """
+    def __getstate__(self) -> dict[str, typing.Any]:
+        ...
+    def __init__(self, *, enabled: bool = True, threshold: float = 0.75, min_speed: float = 1.5, omission: float = 0.5, obake: int = 1) -> None:
+        """
+        Every field by keyword; the others keep their defaults. A name that is no field, or a value of the wrong type, raises SettingsError naming it; ranges are checked by validate().
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: dict[str, typing.Any]) -> None:
+        ...
+    def replace(self, *, enabled: bool = ..., threshold: float = ..., min_speed: float = ..., omission: float = ..., obake: int = ...) -> FastMotionSettings:
+        """
+        A copy with the given fields changed (as dataclasses.replace); the fields not given keep this instance's values.
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        """
+        The fields by name (choices as their names).
+        """
+    def validate(self) -> None:
+        """
+        Raises SettingsError naming the first setting outside its range, and the range.
+        """
+    @property
+    def enabled(self) -> bool:
+        """
+        fast-motion techniques: omission, obake, tame/tsume (§5.3). (paper §5.3)
+        """
+    @enabled.setter
+    def enabled(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def min_speed(self) -> float:
+        """
+        fast interval: peak speed at least this, heights per second. Range [0, 1000] H/s. (paper §5.3)
+        """
+    @min_speed.setter
+    def min_speed(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def obake(self) -> int:
+        """
+        obake (ghost) drawings per omitted span. Range [0, 4] drawings. (paper §5.3)
+        """
+    @obake.setter
+    def obake(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def omission(self) -> float:
+        """
+        Eq. (3): the omitted segment's share of the distance exceeds this. Range [0, 0.999]. (paper §5.3 Eq. (3))
+        """
+    @omission.setter
+    def omission(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def threshold(self) -> float:
+        """
+        fast interval: peak speed at least this share of the clip's 99th-percentile speed. Range [0, 1]. (paper §5.3)
+        """
+    @threshold.setter
+    def threshold(self, arg1: typing.Any) -> None:
+        ...
+class TimingSettings:
+    """
+    Settings of the koma timing (timing.*, spec §3.7): the output rate, the koma per drawing and the holds.
+    """
+    __hash__: typing.ClassVar[None] = None
+    @staticmethod
+    def field_names() -> list[str]:
+        """
+        The fields' names, in the settings table's order.
+        """
+    @staticmethod
+    def setting_name(field: str) -> str:
+        """
+        The setting's name in the table, monaca.Settings and the JSON ("keyposes.window").
+        """
+    def __copy__(self) -> TimingSettings:
+        ...
+    def __deepcopy__(self, memo: dict[str, typing.Any]) -> TimingSettings:
+        ...
+    def __eq__(self, other: typing.Any) -> bool:
+        """
+        Equal when every field is.
+        """
+    def __getstate__(self) -> dict[str, typing.Any]:
+        ...
+    def __init__(self, *, fps_out: float = 24.0, koma: int = 3, hold: str = 'start', obake_hold: int = 0, extreme_hold: int = 2) -> None:
+        """
+        Every field by keyword; the others keep their defaults. A name that is no field, or a value of the wrong type, raises SettingsError naming it; ranges are checked by validate().
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: dict[str, typing.Any]) -> None:
+        ...
+    def replace(self, *, fps_out: float = ..., koma: int = ..., hold: str = ..., obake_hold: int = ..., extreme_hold: int = ...) -> TimingSettings:
+        """
+        A copy with the given fields changed (as dataclasses.replace); the fields not given keep this instance's values.
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        """
+        The fields by name (choices as their names).
+        """
+    def validate(self) -> None:
+        """
+        Raises SettingsError naming the first setting outside its range, and the range.
+        """
+    @property
+    def extreme_hold(self) -> int:
+        """
+        koma slots an extreme key is held at least. Range [1, 8] koma. (issue 20)
+        """
+    @extreme_hold.setter
+    def extreme_hold(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def fps_out(self) -> float:
+        """
+        output frame rate. Range [1, 240] fps. (paper §3)
+        """
+    @fps_out.setter
+    def fps_out(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def hold(self) -> str:
+        """
+        where spare slots of an interval go. (spec §3.7) One of 'start', 'end', 'split', 'source_time'.
+        """
+    @hold.setter
+    def hold(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def koma(self) -> int:
+        """
+        frames per drawing (koma-uchi); 3 as in the paper. Range [1, 4] frames. (paper §3)
+        """
+    @koma.setter
+    def koma(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def obake_hold(self) -> int:
+        """
+        frames an obake is shown; 0 = one koma. Range [0, 4] frames. (spec §3.7)
+        """
+    @obake_hold.setter
+    def obake_hold(self, arg1: typing.Any) -> None:
+        ...
+class PoseEditSettings:
+    """
+    Settings of pose editing (pose_edit.*, paper §5.4), each switchable per interval with monaca.pose_edit.PoseEditOverride.
+    """
+    __hash__: typing.ClassVar[None] = None
+    @staticmethod
+    def field_names() -> list[str]:
+        """
+        The fields' names, in the settings table's order.
+        """
+    @staticmethod
+    def setting_name(field: str) -> str:
+        """
+        The setting's name in the table, monaca.Settings and the JSON ("keyposes.window").
+        """
+    def __copy__(self) -> PoseEditSettings:
+        ...
+    def __deepcopy__(self, memo: dict[str, typing.Any]) -> PoseEditSettings:
+        ...
+    def __eq__(self, other: typing.Any) -> bool:
+        """
+        Equal when every field is.
+        """
+    def __getstate__(self) -> dict[str, typing.Any]:
+        ...
+    def __init__(self, *, twist_omission: bool = True, twist_threshold_deg: float = 15.0, max_deviation_deg: float = 0.0, hand_pinning: bool = True, foot_pinning: bool = True) -> None:
+        """
+        Every field by keyword; the others keep their defaults. A name that is no field, or a value of the wrong type, raises SettingsError naming it; ranges are checked by validate().
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: dict[str, typing.Any]) -> None:
+        ...
+    def replace(self, *, twist_omission: bool = ..., twist_threshold_deg: float = ..., max_deviation_deg: float = ..., hand_pinning: bool = ..., foot_pinning: bool = ...) -> PoseEditSettings:
+        """
+        A copy with the given fields changed (as dataclasses.replace); the fields not given keep this instance's values.
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        """
+        The fields by name (choices as their names).
+        """
+    def validate(self) -> None:
+        """
+        Raises SettingsError naming the first setting outside its range, and the range.
+        """
+    @property
+    def foot_pinning(self) -> bool:
+        """
+        IK: ankles back, feet in contact pinned. (paper §5.4)
+        """
+    @foot_pinning.setter
+    def foot_pinning(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def hand_pinning(self) -> bool:
+        """
+        IK: wrists back to their original positions. (paper §5.4)
+        """
+    @hand_pinning.setter
+    def hand_pinning(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def max_deviation_deg(self) -> float:
+        """
+        largest twist change of an in-between from its own, degrees; 0 = phi, 180 = no bound. Range [0, 180] deg. (paper §5.4)
+        """
+    @max_deviation_deg.setter
+    def max_deviation_deg(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def twist_omission(self) -> bool:
+        """
+        remove minute torso twists (§5.4). (paper §5.4)
+        """
+    @twist_omission.setter
+    def twist_omission(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def twist_threshold_deg(self) -> float:
+        """
+        phi: twist changes below this are minute, degrees. Range [0, 180] deg. (paper §5.4)
+        """
+    @twist_threshold_deg.setter
+    def twist_threshold_deg(self, arg1: typing.Any) -> None:
+        ...
 class Skeleton:
     """
     Joint names, hierarchy (parent < child), rest offsets, channels.
@@ -166,49 +1064,6 @@ class Curve3D:
         ...
     @property
     def t_min(self) -> float:
-        ...
-class InbetweenSettings:
-    curve: str
-    spacing: str
-    def __init__(self) -> None:
-        ...
-    def validate(self) -> None:
-        ...
-    @property
-    def count(self) -> int:
-        ...
-    @count.setter
-    def count(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def dtw_threshold(self) -> float:
-        ...
-    @dtw_threshold.setter
-    def dtw_threshold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def dtw_window(self) -> int:
-        ...
-    @dtw_window.setter
-    def dtw_window(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def even_tolerance(self) -> float:
-        ...
-    @even_tolerance.setter
-    def even_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def max_adjacent_ratio(self) -> float:
-        ...
-    @max_adjacent_ratio.setter
-    def max_adjacent_ratio(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def still_threshold(self) -> float:
-        ...
-    @still_threshold.setter
-    def still_threshold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class InbetweenResult:
     @property
@@ -642,19 +1497,13 @@ def character_height(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.f
     ...
 def choose_inbetweens(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"], max_count: typing.SupportsInt | typing.SupportsIndex, settings: InbetweenSettings, weights: typing.Annotated[numpy.typing.ArrayLike | None, numpy.float64, "(joints,)"] = None, fastest: typing.SupportsInt | typing.SupportsIndex = -1) -> InbetweenResult:
     ...
-def contact_settings_defaults() -> dict[str, typing.Any]:
-    ...
 def contact_spans(in_contact: collections.abc.Sequence[bool], max_gap_frames: typing.SupportsInt | typing.SupportsIndex, min_frames: typing.SupportsInt | typing.SupportsIndex) -> list[tuple[int, int]]:
     ...
 def convert(motion: typing.Any, settings_json: str = '{}', source_path: str = '', threads: typing.SupportsInt | typing.SupportsIndex = 0) -> dict[str, typing.Any]:
     ...
 def count_inbetweens(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"], max_count: typing.SupportsInt | typing.SupportsIndex, settings: InbetweenSettings, weights: typing.Annotated[numpy.typing.ArrayLike | None, numpy.float64, "(joints,)"] = None, fastest: typing.SupportsInt | typing.SupportsIndex = -1) -> tuple[int, float, bool, bool]:
     ...
-def cut_settings_defaults() -> dict[str, typing.Any]:
-    ...
-def defect_settings_defaults() -> dict[str, typing.Any]:
-    ...
-def detect_defects(motion: Motion, world: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], height: typing.SupportsFloat | typing.SupportsIndex, settings: dict[str, typing.Any] = {}, first_frame: typing.SupportsInt | typing.SupportsIndex = 0) -> dict[str, typing.Any]:
+def detect_defects(motion: Motion, world: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], height: typing.SupportsFloat | typing.SupportsIndex, settings: DefectSettings = ..., first_frame: typing.SupportsInt | typing.SupportsIndex = 0) -> dict[str, typing.Any]:
     ...
 def detect_roles(skeleton: Skeleton, overrides: collections.abc.Mapping[str, str] = {}) -> RoleMap:
     ...
@@ -666,9 +1515,7 @@ def dtw_distance(a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(n,
     """
     (n, dim) and (m, dim) float64 sequences -> DTW distance (dtaidistance's definition).
     """
-def edit_drawings(motion: Motion, roles: RoleMap, drawings: collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, bool]], foot_contacts: list[list[tuple[int, int]]], settings: dict[str, typing.Any], per_interval: list[dict[str, typing.Any]], fps: typing.SupportsFloat | typing.SupportsIndex) -> dict[str, typing.Any]:
-    ...
-def extreme_settings_defaults() -> dict[str, typing.Any]:
+def edit_drawings(motion: Motion, roles: RoleMap, drawings: collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex, bool]], foot_contacts: list[list[tuple[int, int]]], settings: PoseEditSettings, per_interval: list[dict[str, typing.Any]], fps: typing.SupportsFloat | typing.SupportsIndex) -> dict[str, typing.Any]:
     ...
 def face_directions(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], roles: RoleMap) -> numpy.ndarray[tuple[int, typing.Literal[3]], numpy.dtype[numpy.float64]]:
     ...
@@ -676,9 +1523,9 @@ def face_directions_from_bone(world_rotations: typing.Annotated[numpy.typing.Arr
     ...
 def fastest_frame(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"]) -> int:
     ...
-def fit_camera(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], roles: RoleMap, view: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(3,)"], height: typing.SupportsFloat | typing.SupportsIndex, first: typing.SupportsInt | typing.SupportsIndex = 0, last: int | None = None, settings: dict[str, typing.Any] = {}) -> dict[str, typing.Any]:
+def fit_camera(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], roles: RoleMap, view: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(3,)"], height: typing.SupportsFloat | typing.SupportsIndex, first: typing.SupportsInt | typing.SupportsIndex = 0, last: int | None = None, settings: ViewSettings = ...) -> dict[str, typing.Any]:
     ...
-def foot_contacts(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], fps: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex, feet: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], settings: dict[str, typing.Any] = {}, first_usable_frame: typing.SupportsInt | typing.SupportsIndex = 0) -> list[dict[str, typing.Any]]:
+def foot_contacts(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], fps: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex, feet: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], settings: ContactSettings = ..., first_usable_frame: typing.SupportsInt | typing.SupportsIndex = 0) -> list[dict[str, typing.Any]]:
     ...
 def format_bvh(motion: Motion) -> str:
     ...
@@ -702,9 +1549,7 @@ def joint_weights(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float
     ...
 def key_out_frames(keys: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], komas: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], fps_in: typing.SupportsFloat | typing.SupportsIndex, fps_out: typing.SupportsFloat | typing.SupportsIndex) -> list[int]:
     ...
-def keypose_settings_defaults() -> dict[str, typing.Any]:
-    ...
-def limb_extremes(world: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], fps: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex, limbs: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], hips: typing.SupportsInt | typing.SupportsIndex, first: typing.SupportsInt | typing.SupportsIndex, last: typing.SupportsInt | typing.SupportsIndex, settings: dict[str, typing.Any] = {}) -> list[dict[str, typing.Any]]:
+def limb_extremes(world: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], fps: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex, limbs: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], hips: typing.SupportsInt | typing.SupportsIndex, first: typing.SupportsInt | typing.SupportsIndex, last: typing.SupportsInt | typing.SupportsIndex, settings: ExtremeSettings = ...) -> list[dict[str, typing.Any]]:
     ...
 def limb_names() -> list[str]:
     ...
@@ -740,11 +1585,9 @@ def peak_prominences(x: collections.abc.Sequence[typing.SupportsFloat | typing.S
     """
     Topographic prominences of peaks of x (as scipy.signal.peak_prominences).
     """
-def plan_cuts(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], roles: RoleMap, speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames,)"], keyposes: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], fps: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex, cuts: dict[str, typing.Any] = {}, view: dict[str, typing.Any] = {}, face_directions: typing.Annotated[numpy.typing.ArrayLike | None, numpy.float64, "(frames, 3)"] = None) -> dict[str, typing.Any]:
+def plan_cuts(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], roles: RoleMap, speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames,)"], keyposes: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], fps: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex, cuts: CutSettings = ..., view: ViewSettings = ..., face_directions: typing.Annotated[numpy.typing.ArrayLike | None, numpy.float64, "(frames, 3)"] = None) -> dict[str, typing.Any]:
     ...
 def plan_interval_twist(twist: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], threshold_deg: typing.SupportsFloat | typing.SupportsIndex, max_deviation_deg: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> dict[str, typing.Any]:
-    ...
-def pose_edit_settings_defaults() -> dict[str, typing.Any]:
     ...
 def project(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], camera: dict[str, typing.Any], height: typing.SupportsFloat | typing.SupportsIndex) -> numpy.ndarray[tuple[int, int, typing.Literal[2]], numpy.dtype[numpy.float64]]:
     """
@@ -776,15 +1619,15 @@ def roberts_selection_error(points: typing.Annotated[numpy.typing.ArrayLike, num
     ...
 def role_names() -> list[str]:
     ...
-def root_apexes(world: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], fps: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex, hips: typing.SupportsInt | typing.SupportsIndex, first: typing.SupportsInt | typing.SupportsIndex, last: typing.SupportsInt | typing.SupportsIndex, contact_spans: collections.abc.Sequence[collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex]]] = [], settings: dict[str, typing.Any] = {}) -> list[dict[str, typing.Any]]:
+def root_apexes(world: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], fps: typing.SupportsFloat | typing.SupportsIndex, height: typing.SupportsFloat | typing.SupportsIndex, hips: typing.SupportsInt | typing.SupportsIndex, first: typing.SupportsInt | typing.SupportsIndex, last: typing.SupportsInt | typing.SupportsIndex, contact_spans: collections.abc.Sequence[collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsInt | typing.SupportsIndex]]] = [], settings: ExtremeSettings = ...) -> list[dict[str, typing.Any]]:
     ...
 def schedule_id(schedule_text: str) -> str:
     ...
 def segment_distances(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"], frames: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], curve: str, weights: typing.Annotated[numpy.typing.ArrayLike | None, numpy.float64, "(joints,)"] = None) -> list[float]:
     ...
-def select_keyposes(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], fps: typing.SupportsFloat | typing.SupportsIndex, settings: dict[str, typing.Any] = {}, fixed: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = []) -> dict[str, typing.Any]:
+def select_keyposes(positions: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 3)"], fps: typing.SupportsFloat | typing.SupportsIndex, settings: KeyposeSettings = ..., fixed: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = []) -> dict[str, typing.Any]:
     ...
-def select_keyposes_from_speed(speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames,)"], fps: typing.SupportsFloat | typing.SupportsIndex, settings: dict[str, typing.Any] = {}, fixed: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = []) -> dict[str, typing.Any]:
+def select_keyposes_from_speed(speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames,)"], fps: typing.SupportsFloat | typing.SupportsIndex, settings: KeyposeSettings = ..., fixed: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex] = []) -> dict[str, typing.Any]:
     ...
 def setting_infos() -> list[dict[str, typing.Any]]:
     ...
@@ -802,19 +1645,7 @@ def two_bone_ik(root: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(
     ...
 def validate_camera(camera: dict[str, typing.Any]) -> None:
     ...
-def validate_contact_settings(settings: dict[str, typing.Any]) -> None:
-    ...
-def validate_cut_settings(settings: dict[str, typing.Any]) -> None:
-    ...
-def validate_keypose_settings(settings: dict[str, typing.Any]) -> None:
-    ...
-def validate_pose_edit_settings(settings: dict[str, typing.Any]) -> None:
-    ...
-def validate_view_settings(settings: dict[str, typing.Any]) -> None:
-    ...
 def view_score(analysis: ViewAnalysis, speed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames,)"], view: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(3,)"], first: typing.SupportsInt | typing.SupportsIndex = 0, last: int | None = None) -> float:
-    ...
-def view_settings_defaults() -> dict[str, typing.Any]:
     ...
 def write_bvh(motion: Motion, path: str) -> None:
     ...

@@ -7,13 +7,11 @@ docstrings the shapes; the core's stubs (_core.pyi) carry the shapes of what it 
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import Any, Mapping, Optional, Type, TypeVar, cast
 
 import numpy as np
 import numpy.typing as npt
 
-if TYPE_CHECKING:
-    from _typeshed import DataclassInstance
 
 #: float64 arrays: positions, rotations, speeds, weights.
 FloatArray = npt.NDArray[np.float64]
@@ -23,7 +21,18 @@ IntArray = npt.NDArray[np.integer[Any]]
 BoolArray = npt.NDArray[np.bool_]
 #: What functions taking arrays accept: anything numpy turns into one.
 ArrayLike = npt.ArrayLike
-#: A settings dataclass (KeyposeSettings, ViewSettings, …).
-SettingsT = TypeVar("SettingsT", bound="DataclassInstance")
+#: A stage settings class of the core (KeyposeSettings, ViewSettings, …).
+SettingsT = TypeVar("SettingsT")
 
-__all__ = ["ArrayLike", "BoolArray", "FloatArray", "IntArray", "SettingsT"]
+
+def with_overrides(settings: Optional[SettingsT], cls: Type[SettingsT], overrides: Mapping[str, Any]) -> SettingsT:
+    """``settings`` (default ``cls()``) with keyword overrides of its fields, as the
+    functions taking ``settings=None, **overrides`` read them; a name that is no field is a
+    SettingsError naming it (``"keyposes.windw"``)."""
+    if settings is None:
+        settings = cls()
+    elif not isinstance(settings, cls):
+        raise TypeError(f"settings must be a {cls.__name__}, got {type(settings).__name__}")
+    return cast(SettingsT, cast(Any, settings).replace(**overrides)) if overrides else settings
+
+__all__ = ["ArrayLike", "BoolArray", "FloatArray", "IntArray", "SettingsT", "with_overrides"]

@@ -8,8 +8,8 @@ S, where a minimum's strength is the depth (prominence) of its valley within a t
 Foot contacts are spans where an ankle is slow and near its lowest height.
 
 All computation is in the C++ core (``cpp/src/speed.cpp``, ``keyposes.cpp``,
-``contacts.cpp``); this module converts arguments and results. The settings dataclasses
-take their defaults from the C++ structs, so the two cannot drift apart.
+``contacts.cpp``); this module converts arguments and results. The settings classes are
+the core's, their fields the settings table's rows, so the two cannot drift apart.
 
 Selection is stable by construction: candidates are ranked once and accepted greedily, so
 asking for N + 1 key poses adds one to the N and moves none of them (``Candidates.rank``
@@ -18,92 +18,23 @@ gives the order: the selection for N is ``rank < N``).
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Type, Union
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-if TYPE_CHECKING:
-    from _typeshed import DataclassInstance
-
-from ._typing import ArrayLike, BoolArray, FloatArray, IntArray, SettingsT
+from ._typing import ArrayLike, BoolArray, FloatArray, IntArray, with_overrides
 from . import _core
 from ._core import Motion
-from .errors import SettingsError
 
-_KEYPOSE_DEFAULTS = _core.keypose_settings_defaults()
-_CONTACT_DEFAULTS = _core.contact_settings_defaults()
-
-
-@dataclass
-class KeyposeSettings:
-    """Settings of key pose selection (``keyposes.*``); times in seconds.
-
-    Attributes:
-        filter_sigma: σ of the zero-phase Gaussian low-pass of S, the "filter strength";
-            0 = none. Range [0, 2], default 0.05.
-        window: half-width W of the window in which a valley's depth is measured.
-            Range [0.01, 10], default 1.0.
-        min_separation: minimum distance of an automatic key from every other key
-            (at least one frame). Range [0, 10], default 0.25 (two drawings at 3-koma,
-            24 fps).
-        count: number N of automatic key poses besides the first, last and fixed ones;
-            -1 = automatic (every candidate of relative strength >= ``depth_threshold``).
-            Range [-1, 1000000], default -1.
-        depth_threshold: for ``count = -1``, the minimum valley depth relative to the
-            clip's robust speed range (max - min of the filtered S after S is clipped at its
-            99th percentile, so that a glitch frame cannot set it). Range [0, 1], default 0.03.
-        filter_edge: how the low-pass extends S past the ends: ``"reflect"`` (default) or
-            ``"nearest"``.
-        tpose_guard: detect and exclude a synthetic T-pose at frame 0 (CMU conversions).
-            Default True.
-        tpose_ratio: the guard fires when S(1) exceeds this many times the 95th percentile
-            of S over frames 2.. (and twice their 99th percentile). Range [2, 1e6], default 10.
-    """
-
-    filter_sigma: float = _KEYPOSE_DEFAULTS["filter_sigma"]
-    window: float = _KEYPOSE_DEFAULTS["window"]
-    min_separation: float = _KEYPOSE_DEFAULTS["min_separation"]
-    count: int = _KEYPOSE_DEFAULTS["count"]
-    depth_threshold: float = _KEYPOSE_DEFAULTS["depth_threshold"]
-    filter_edge: str = _KEYPOSE_DEFAULTS["filter_edge"]
-    tpose_guard: bool = _KEYPOSE_DEFAULTS["tpose_guard"]
-    tpose_ratio: float = _KEYPOSE_DEFAULTS["tpose_ratio"]
-
-    def validate(self) -> None:
-        """Raises SettingsError naming the parameter (``"keyposes.window"``) and its range."""
-        _core.validate_keypose_settings(_settings_dict(self))
-
-
-@dataclass
-class ContactSettings:
-    """Settings of foot contact detection (``contacts.*``); distances relative to the
-    character height H, times in seconds.
-
-    Attributes:
-        speed_threshold: v_c; a foot is slow enough below v_c·H per second.
-            Range [0, 10], default 0.2.
-        height_tolerance: h_c; and low enough at most h_c·H above its low level;
-            1 disables the height test. Range [0, 1], default 0.1.
-        low_percentile: the foot's low level is this percentile of its height.
-            Range [0, 50], default 5.
-        filter_sigma: σ of the low-pass on the foot speed. Range [0, 1], default 0.02.
-        max_gap: gaps between contacts up to this long are filled. Range [0, 10],
-            default 0.05.
-        min_duration: shorter contacts are dropped. Range [0, 10], default 0.1.
-    """
-
-    speed_threshold: float = _CONTACT_DEFAULTS["speed_threshold"]
-    height_tolerance: float = _CONTACT_DEFAULTS["height_tolerance"]
-    low_percentile: float = _CONTACT_DEFAULTS["low_percentile"]
-    filter_sigma: float = _CONTACT_DEFAULTS["filter_sigma"]
-    max_gap: float = _CONTACT_DEFAULTS["max_gap"]
-    min_duration: float = _CONTACT_DEFAULTS["min_duration"]
-
-    def validate(self) -> None:
-        """Raises SettingsError naming the parameter (``"contacts.max_gap"``) and its range."""
-        _core.validate_contact_settings(_settings_dict(self))
+#: Settings of key pose selection (``keyposes.*``; times in seconds): a class of the core
+#: whose fields are the settings table's rows (``monaca.setting_infos()``), each with its
+#: help, range and default; keyword construction, ``validate()``, ``replace(**changes)``,
+#: ``to_dict()``.
+KeyposeSettings = _core.KeyposeSettings
+#: Settings of foot contact detection (``contacts.*``; distances in character heights H,
+#: times in seconds), as :data:`KeyposeSettings`.
+ContactSettings = _core.ContactSettings
 
 
 @dataclass(frozen=True)
@@ -213,25 +144,6 @@ class FootContacts:
         return flags
 
 
-def _settings_dict(settings: DataclassInstance) -> Dict[str, Any]:
-    return dataclasses.asdict(settings)
-
-
-def _with_overrides(settings: Optional[SettingsT], cls: Type[SettingsT], overrides: Mapping[str, Any],
-                    prefix: str) -> SettingsT:
-    names = {f.name for f in dataclasses.fields(cls)}
-    for key in overrides:
-        if key not in names:
-            raise SettingsError(f"{prefix}.{key}: is not a setting of {prefix} "
-                                f"(expected one of {', '.join(sorted(names))})",
-                                f"{prefix}.{key}")
-    if settings is None:
-        settings = cls()
-    elif not isinstance(settings, cls):
-        raise TypeError(f"settings must be a {cls.__name__}, got {type(settings).__name__}")
-    return dataclasses.replace(settings, **overrides) if overrides else settings
-
-
 def _positions_and_fps(motion_or_positions: Union[Motion, ArrayLike],
                        fps: Optional[float]) -> Tuple[FloatArray, float]:
     """Accepts a Motion (world positions and fps taken from it) or an (F, J, k) array."""
@@ -263,7 +175,7 @@ def gaussian_lowpass(signal: ArrayLike, sigma: float, fps: float, edge: str = "r
 
 
 def detect_tpose_frame(speed: ArrayLike, *, enabled: bool = True,
-                       ratio: float = _KEYPOSE_DEFAULTS["tpose_ratio"]) -> TposeCheck:
+                       ratio: float = KeyposeSettings().tpose_ratio) -> TposeCheck:
     """The synthetic T-pose guard on a speed distribution S (see :class:`TposeCheck`)."""
     d = _core.detect_tpose_frame(np.ascontiguousarray(speed, dtype=np.float64).reshape(-1),
                                  bool(enabled), float(ratio))
@@ -314,9 +226,9 @@ def select_keyposes(
             usable frames.
         InputError: non-finite positions or a bad fps.
     """
-    s = _with_overrides(settings, KeyposeSettings, overrides, "keyposes")
+    s = with_overrides(settings, KeyposeSettings, overrides)
     positions, fps = _positions_and_fps(motion_or_positions, fps)
-    d = _core.select_keyposes(positions, fps, _settings_dict(s), [int(f) for f in fixed])
+    d = _core.select_keyposes(positions, fps, s, [int(f) for f in fixed])
     return _keypose_result(d, s)
 
 
@@ -329,10 +241,10 @@ def select_keyposes_from_speed(
     **overrides: Any,
 ) -> KeyposeResult:
     """As :func:`select_keyposes`, from a precomputed speed distribution ``(F,)``."""
-    s = _with_overrides(settings, KeyposeSettings, overrides, "keyposes")
+    s = with_overrides(settings, KeyposeSettings, overrides)
     d = _core.select_keyposes_from_speed(
         np.ascontiguousarray(speed, dtype=np.float64).reshape(-1), float(fps),
-        _settings_dict(s), [int(f) for f in fixed])
+        s, [int(f) for f in fixed])
     return _keypose_result(d, s)
 
 
@@ -362,7 +274,7 @@ def foot_contacts(
         RoleError: ``feet`` omitted and the ankles cannot be detected.
         InputError: non-finite positions or a bad fps.
     """
-    s = _with_overrides(settings, ContactSettings, overrides, "contacts")
+    s = with_overrides(settings, ContactSettings, overrides)
     if feet is None:
         if not isinstance(motion_or_positions, _core.Motion):
             raise TypeError("feet is required when positions are given as an array")
@@ -372,7 +284,7 @@ def foot_contacts(
     if height is None:
         height = float(_core.character_height(positions))
     out = _core.foot_contacts(positions, fps, float(height), [int(j) for j in feet],
-                              _settings_dict(s), int(first_usable_frame))
+                              s, int(first_usable_frame))
     return [FootContacts(joint=d["joint"], spans=[tuple(x) for x in d["spans"]],
                          ground_level=float(d["ground_level"]), speed=d["speed"])
             for d in out]

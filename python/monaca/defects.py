@@ -11,7 +11,6 @@ defaults are in ``cpp/include/monaca/defects.hpp``; the work is in C++.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 from typing import Any, List, Mapping, Optional, Tuple
 
@@ -20,36 +19,10 @@ import numpy as np
 from ._typing import FloatArray
 from . import _core
 from ._core import Motion
-from .errors import SettingsError
 
-_DEFAULTS = _core.defect_settings_defaults()
-
-
-@dataclass
-class DefectSettings:
-    """Settings of the detection (``defects.*`` in :class:`monaca.Settings`).
-
-    Attributes:
-        spikes: detect spike frames (repaired by interpolation in a conversion).
-        seams: detect seams (the clip splits into takes there).
-        frozen: detect frozen spans (one drawing held over each).
-        jump_mads: a jump is a joint displacement this many robust deviations
-            (1.4826 MAD) above the joint's median. Range [1, 1e6], default 10.
-        jump_speed: … and faster than this, H per second. Range [0.1, 1e6], default 20.
-        spike_max_duration: the longest spike, seconds. Range [0.005, 2], default 0.1.
-        frozen_min_duration: the shortest frozen span, seconds. Range [0.01, 60], default 0.1.
-        frozen_tolerance: frozen when no joint moves more than this, H per frame.
-            Range [0, 0.01], default 1e-6.
-    """
-
-    spikes: bool = _DEFAULTS["spikes"]
-    seams: bool = _DEFAULTS["seams"]
-    frozen: bool = _DEFAULTS["frozen"]
-    jump_mads: float = _DEFAULTS["jump_mads"]
-    jump_speed: float = _DEFAULTS["jump_speed"]
-    spike_max_duration: float = _DEFAULTS["spike_max_duration"]
-    frozen_min_duration: float = _DEFAULTS["frozen_min_duration"]
-    frozen_tolerance: float = _DEFAULTS["frozen_tolerance"]
+#: Settings of the detection (``defects.*`` in :class:`monaca.Settings`): a class of the
+#: core whose fields are the settings table's rows, as ``monaca.KeyposeSettings``.
+DefectSettings = _core.DefectSettings
 
 
 @dataclass(frozen=True)
@@ -94,17 +67,10 @@ def detect_defects(motion: Motion, settings: Optional[DefectSettings] = None, *,
     Raises:
         SettingsError: a setting outside its range (named, with the range).
     """
-    if settings is None:
-        settings = DefectSettings()
-    names = {f.name for f in dataclasses.fields(DefectSettings)}
-    for key in overrides:
-        if key not in names:
-            raise SettingsError(f"defects.{key}: is not a setting of defects "
-                                f"(expected one of {', '.join(sorted(names))})", f"defects.{key}")
-    settings = dataclasses.replace(settings, **overrides)
+    settings = (settings if settings is not None else DefectSettings()).replace(**overrides)
     world = motion.world_positions()
     height = float(_core.character_height(world))
-    r = _core.detect_defects(motion, world, height, dataclasses.asdict(settings), int(first_frame))
+    r = _core.detect_defects(motion, world, height, settings, int(first_frame))
     return DefectReport(
         defects=[defect_from_dict(d) for d in r["defects"]],
         takes=[tuple(t) for t in r["takes"]],

@@ -11,37 +11,19 @@ the rules and the measurements behind the defaults are in
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
 from ._typing import ArrayLike, FloatArray
 from . import _core
-from .errors import SettingsError
 
-_DEFAULTS = _core.extreme_settings_defaults()
-
-
-@dataclass
-class ExtremeSettings:
-    """Settings of the extremes (``keyposes.extremes``, ``keyposes.extreme_prominence`` …).
-
-    Attributes:
-        enabled: extremes join the key poses in a conversion. Default True.
-        prominence: a limb extreme's prominence in H. Range [0.01, 10], default 0.15.
-        separation: extremes of one limb at least this far apart, s. Range [0, 10],
-            default 0.3.
-        apex_prominence: a root apex's prominence in H. Range [0.001, 10], default 0.03.
-        contact_keys: foot landings become key poses too. Default False.
-    """
-
-    enabled: bool = _DEFAULTS["enabled"]
-    prominence: float = _DEFAULTS["prominence"]
-    separation: float = _DEFAULTS["separation"]
-    apex_prominence: float = _DEFAULTS["apex_prominence"]
-    contact_keys: bool = _DEFAULTS["contact_keys"]
+#: Settings of the extremes (``keyposes.extremes``, ``keyposes.extreme_prominence`` …): a
+#: class of the core whose fields are the settings table's rows, as
+#: ``monaca.KeyposeSettings``; ``ExtremeSettings.setting_name("prominence")`` gives the
+#: setting's name in the table.
+ExtremeSettings = _core.ExtremeSettings
 
 
 @dataclass(frozen=True)
@@ -63,15 +45,8 @@ def extreme_from_dict(d: Mapping[str, Any]) -> Extreme:
                    float(d["value"]), bool(d.get("selected", False)))
 
 
-def _settings(settings: Optional[ExtremeSettings], overrides: Mapping[str, Any]) -> Dict[str, Any]:
-    if settings is None:
-        settings = ExtremeSettings()
-    names = {f.name for f in dataclasses.fields(ExtremeSettings)}
-    for key in overrides:
-        if key not in names:
-            raise SettingsError(f"extremes.{key}: is not a setting of the extremes "
-                                f"(expected one of {', '.join(sorted(names))})", f"extremes.{key}")
-    return dataclasses.asdict(dataclasses.replace(settings, **overrides))
+def _settings(settings: Optional[ExtremeSettings], overrides: Mapping[str, Any]) -> ExtremeSettings:
+    return (settings if settings is not None else ExtremeSettings()).replace(**overrides)
 
 
 def limb_extremes(world: ArrayLike, fps: float, height: float, limbs: Sequence[int], hips: int,

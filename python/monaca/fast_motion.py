@@ -16,6 +16,9 @@ from ._typing import ArrayLike, FloatArray, IntArray
 from . import _core
 from .partition import InbetweenSettings, _positions, _settings, _weights
 
+#: Settings of the fast-motion techniques (``fast.*``): a class of the core whose fields are
+#: the settings table's rows, as ``monaca.KeyposeSettings``.
+FastMotionSettings = _core.FastMotionSettings
 
 @dataclass(frozen=True)
 class FastMotionResult:
@@ -60,4 +63,4 @@ def apply_fast_motion(interval: ArrayLike, count: int, *, omission: float = 0.5,
     return FastMotionResult(**{**d, "omitted": tuple(d["omitted"])})
 
 
-__all__ = ["FastMotionResult", "apply_fast_motion"]
+__all__ = ["FastMotionSettings", "FastMotionResult", "apply_fast_motion"]

@@ -43,7 +43,7 @@ Readings of the paper (each a decision):
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-from typing import Any, Iterable, List, Optional, Sequence, Tuple
+from typing import Any, Iterable, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -55,47 +55,10 @@ SPACINGS = ("tsume", "even")
 RELAXATIONS = ("none", "fewer", "budget", "free_allocation")
 
 
-@dataclass
-class InbetweenSettings:
-    """Settings of the in-between stage; validated by the core (``SettingsError`` naming
-    ``inbetweens.<field>`` and its range).
-
-    Attributes:
-        curve: ``"catmull_rom"`` (default, as the conversion's), ``"natural_cubic"`` or
-            ``"linear"``.
-        spacing: ``"tsume"`` (default) or ``"even"``.
-        count: in-betweens per interval, −1 = automatic by DTW. Range [−1, 100000]; a fixed
-            count above N − 1 is an error.
-        dtw_threshold: automatic count stops when the RMS DTW error (units of H) is at most
-            this. Range [1e-6, 1], default 0.005.
-        dtw_window: Sakoe–Chiba band of the DTW in frames, 0 = exact. Range [0, 100000].
-        max_adjacent_ratio: Eq. (2)'s "not extreme" bound on the ratio of adjacent segments'
-            D. Range [1, 1000], default 3.
-        still_threshold: an interval whose every joint's 2D path is at most this (units of
-            H) is still. Range [0, 1], default 1e-3.
-        even_tolerance: even spacing counts as equal when max D <= (1 + tol) min D. Range
-            [0.001, 1], default 0.1.
-    """
-
-    curve: str = "catmull_rom"
-    spacing: str = "tsume"
-    count: int = -1
-    dtw_threshold: float = 0.005
-    dtw_window: int = 0
-    max_adjacent_ratio: float = 3.0
-    still_threshold: float = 1e-3
-    even_tolerance: float = 0.1
-
-    def to_core(self) -> "_core.InbetweenSettings":
-        core = _core.InbetweenSettings()
-        for name in _SETTINGS_FIELDS:
-            setattr(core, name, getattr(self, name))
-        core.validate()
-        return core
-
-    def validate(self) -> None:
-        """Raises SettingsError naming the first field outside its range."""
-        self.to_core()
+#: Settings of the in-between stage (``inbetweens.*``): a class of the core whose fields are
+#: the settings table's rows, as ``monaca.KeyposeSettings``; the functions below validate it
+#: (``SettingsError`` naming ``inbetweens.<field>`` and its range).
+InbetweenSettings = _core.InbetweenSettings
 
 
 @dataclass(frozen=True)
@@ -157,7 +120,6 @@ class InbetweenResult:
 
 # Field names once (dataclasses.fields costs microseconds a call, and the conversions run
 # once per key interval).
-_SETTINGS_FIELDS = tuple(f.name for f in fields(InbetweenSettings))
 _RESULT_FIELDS = tuple(f.name for f in fields(InbetweenResult))
 
 
@@ -174,11 +136,12 @@ def _weights(weights: Optional[ArrayLike]) -> Optional[FloatArray]:
     return None if weights is None else np.ascontiguousarray(weights, dtype=np.float64).reshape(-1)
 
 
-def _settings(settings: Optional[InbetweenSettings], **overrides: Any) -> "_core.InbetweenSettings":
+def _settings(settings: Optional[InbetweenSettings], **overrides: Any) -> InbetweenSettings:
     s = settings if settings is not None else InbetweenSettings()
     if overrides:
-        s = InbetweenSettings(**{**{f.name: getattr(s, f.name) for f in fields(s)}, **overrides})
-    return s.to_core()
+        s = s.replace(**overrides)
+    s.validate()
+    return s
 
 
 def joint_entropy(clip: ArrayLike) -> FloatArray:

@@ -37,8 +37,7 @@ Decisions (full text in ``cpp/include/monaca/pose_edit.hpp``):
   wrists and ankles keep their original world rotation.
 
 All computation is in the C++ core (``cpp/src/pose_edit.cpp``, ``ik.cpp``); this module
-converts arguments and results. :class:`PoseEditSettings` takes its defaults from the C++
-struct.
+converts arguments and results. :data:`PoseEditSettings` is the core's class.
 """
 
 from __future__ import annotations
@@ -50,7 +49,7 @@ from typing import TYPE_CHECKING, Any, Dict, Iterable, List, Mapping, Optional, 
 
 import numpy as np
 
-from ._typing import ArrayLike, BoolArray, FloatArray
+from ._typing import ArrayLike, BoolArray, FloatArray, with_overrides
 from . import _core
 from ._core import Motion
 from .errors import SettingsError
@@ -58,40 +57,15 @@ from .errors import SettingsError
 if TYPE_CHECKING:
     from .analysis import FootContacts
 
-_DEFAULTS = _core.pose_edit_settings_defaults()
 
 #: Limb order of the per-limb arrays of :class:`PoseEditResult`.
 LIMBS: Tuple[str, ...] = tuple(_core.limb_names())
 
 
-@dataclass
-class PoseEditSettings:
-    """Settings of pose editing (``pose_edit.*``), each switchable per interval with
-    :class:`PoseEditOverride`.
-
-    Attributes:
-        twist_threshold_deg: φ, a torso turn below it is minute. Range [0, 180] degrees,
-            default 15 (paper §5.4).
-        max_deviation_deg: B, the largest change of an in-between's twist from its own that
-            omission may make, degrees; 0 (default) means B = φ, 180 means no bound. Range
-            [0, 180].
-        twist_omission: remove minute torso rotation (paper §5.4). Default True.
-        hand_pinning: pin wrists back at their original positions by IK. Default True.
-        foot_pinning: pin ankles back at their original positions, and feet inside a
-            contact span at the span's mean ankle position (every drawing, keys included).
-            Default True.
-    """
-
-    twist_threshold_deg: float = _DEFAULTS["twist_threshold_deg"]
-    max_deviation_deg: float = _DEFAULTS["max_deviation_deg"]
-    twist_omission: bool = _DEFAULTS["twist_omission"]
-    hand_pinning: bool = _DEFAULTS["hand_pinning"]
-    foot_pinning: bool = _DEFAULTS["foot_pinning"]
-
-    def validate(self) -> None:
-        """Raises SettingsError naming the parameter (``"pose_edit.twist_threshold_deg"``,
-        ``"pose_edit.max_deviation_deg"``) and its range."""
-        _core.validate_pose_edit_settings(dataclasses.asdict(self))
+#: Settings of pose editing (``pose_edit.*``), each switchable per interval with
+#: :class:`PoseEditOverride`: a class of the core whose fields are the settings table's
+#: rows, as ``monaca.KeyposeSettings``.
+PoseEditSettings = _core.PoseEditSettings
 
 
 @dataclass
@@ -308,16 +282,7 @@ def edit_drawings(
         InputError: drawings not as described, a frame or span outside the motion.
         RoleError: roles missing or limbs that are not chains.
     """
-    names = {f.name for f in dataclasses.fields(PoseEditSettings)}
-    for key in overrides:
-        if key not in names:
-            raise SettingsError(f"pose_edit.{key}: is not a setting of pose_edit "
-                                f"(expected one of {', '.join(sorted(names))})", f"pose_edit.{key}")
-    s = settings if settings is not None else PoseEditSettings()
-    if not isinstance(s, PoseEditSettings):
-        raise TypeError(f"settings must be a PoseEditSettings, got {type(s).__name__}")
-    if overrides:
-        s = dataclasses.replace(s, **overrides)
+    s = with_overrides(settings, PoseEditSettings, overrides)
     if roles is None:
         roles = _core.detect_roles(motion.skeleton, {})
     contacts = [[], []] if foot_contacts is None else [_spans(f, k) for k, f in enumerate(foot_contacts)]
@@ -325,11 +290,11 @@ def edit_drawings(
         raise SettingsError("foot_contacts: expected (left, right)", "foot_contacts")
     per = [dataclasses.asdict(o) for o in per_interval]
     d = _core.edit_drawings(motion, roles, [_drawing_tuple(x) for x in drawings], contacts,
-                            dataclasses.asdict(s), per, float(fps))
+                            s, per, float(fps))
     intervals = [
         IntervalEdit(interval=int(i["interval"]), first_drawing=int(i["first_drawing"]),
                      last_drawing=int(i["last_drawing"]),
-                     settings=PoseEditSettings(**i["settings"]), plan=_plan(i["plan"]),
+                     settings=i["settings"], plan=_plan(i["plan"]),
                      forced=bool(i["forced"]))
         for i in d["intervals"]
     ]

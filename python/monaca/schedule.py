@@ -22,6 +22,11 @@ from . import _core
 if TYPE_CHECKING:
     from _typeshed import DataclassInstance
 
+#: Settings of the koma timing that lays the drawings on the output frames (``timing.*``):
+#: a class of the core whose fields are the settings table's rows, as
+#: ``monaca.KeyposeSettings``.
+TimingSettings = _core.TimingSettings
+
 
 @dataclass(frozen=True)
 class Drawing:
@@ -239,5 +244,5 @@ def schedule_id(schedule: Schedule) -> str:
     return _core.schedule_id(schedule.to_json())
 
 
-__all__ = ["Schedule", "Drawing", "Interval", "Cut", "CutCamera", "Source", "ScheduleDefect", "read_schedule",
+__all__ = ["Schedule", "TimingSettings", "Drawing", "Interval", "Cut", "CutCamera", "Source", "ScheduleDefect", "read_schedule",
            "write_schedule", "schedule_id"]

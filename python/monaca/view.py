@@ -36,17 +36,15 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Tuple, Type, Union
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 
-from ._typing import ArrayLike, FloatArray, SettingsT
+from ._typing import ArrayLike, FloatArray, with_overrides
 from . import _core
 from ._core import Motion, RoleMap
 from .errors import SettingsError
 
-_VIEW_DEFAULTS = _core.view_settings_defaults()
-_CUT_DEFAULTS = _core.cut_settings_defaults()
 _CAMERA_DEFAULTS = _core.camera_defaults()
 
 #: Per-frame pose triangles, face directions and candidate views, from :func:`analyse_views`.
@@ -55,47 +53,11 @@ _CAMERA_DEFAULTS = _core.camera_defaults()
 ViewAnalysis = _core.ViewAnalysis
 
 
-@dataclass
-class ViewSettings:
-    """Settings of the automatic camera (``view.*``).
-
-    Attributes:
-        fov_deg: full angle of view across the frame's shorter side, degrees.
-            Range [1, 170], default 40.
-        orthographic: orthographic instead of perspective projection. Default False.
-        margin: free space around the bounding box on every side, relative to the
-            character height H. Range [0, 10], default 0.1.
-    """
-
-    fov_deg: float = _VIEW_DEFAULTS["fov_deg"]
-    orthographic: bool = _VIEW_DEFAULTS["orthographic"]
-    margin: float = _VIEW_DEFAULTS["margin"]
-
-    def validate(self) -> None:
-        """Raises SettingsError naming the parameter (``"view.fov_deg"``) and its range."""
-        _core.validate_view_settings(dataclasses.asdict(self))
-
-
-@dataclass
-class CutSettings:
-    """Settings of the cut planner (``cuts.*``).
-
-    Attributes:
-        enabled: cuts on; off gives one cut over the whole clip with one camera.
-            Default True.
-        min_angle_deg: adjacent cuts whose views differ by less than this merge (a smaller
-            change of angle reads as a jump cut, paper §5.5). Range [0, 180], default 30.
-        min_duration: τ, the shortest a cut may be on screen, in seconds (the paper gives
-            no value). Range [0, 3600], default 1.
-    """
-
-    enabled: bool = _CUT_DEFAULTS["enabled"]
-    min_angle_deg: float = _CUT_DEFAULTS["min_angle_deg"]
-    min_duration: float = _CUT_DEFAULTS["min_duration"]
-
-    def validate(self) -> None:
-        """Raises SettingsError naming the parameter (``"cuts.min_duration"``) and its range."""
-        _core.validate_cut_settings(dataclasses.asdict(self))
+#: Settings of the automatic camera (``view.*``): a class of the core whose fields are the
+#: settings table's rows, as ``monaca.KeyposeSettings``.
+ViewSettings = _core.ViewSettings
+#: Settings of the cut planner (``cuts.*``), as :data:`ViewSettings`.
+CutSettings = _core.CutSettings
 
 
 def _vec3(v: ArrayLike) -> FloatArray:
@@ -237,21 +199,6 @@ def _camera(d: Mapping[str, Any]) -> Camera:
     return Camera(**dict(d))
 
 
-def _with_overrides(settings: Optional[SettingsT], cls: Type[SettingsT], overrides: Mapping[str, Any],
-                    prefix: str) -> SettingsT:
-    names = {f.name for f in dataclasses.fields(cls)}
-    for key in overrides:
-        if key not in names:
-            raise SettingsError(f"{prefix}.{key}: is not a setting of {prefix} "
-                                f"(expected one of {', '.join(sorted(names))})",
-                                f"{prefix}.{key}")
-    if settings is None:
-        settings = cls()
-    elif not isinstance(settings, cls):
-        raise TypeError(f"settings must be a {cls.__name__}, got {type(settings).__name__}")
-    return dataclasses.replace(settings, **overrides) if overrides else settings
-
-
 def _face(face_directions: Optional[ArrayLike]) -> Optional[FloatArray]:
     if face_directions is None:
         return None
@@ -334,10 +281,10 @@ def fit_camera(motion_or_positions: Union[Motion, ArrayLike], roles: RoleMap, vi
         SettingsError: bad settings, a near-vertical ``view``, a non-positive ``height``, a
             range outside the clip.
     """
-    s = _with_overrides(settings, ViewSettings, overrides, "view")
+    s = with_overrides(settings, ViewSettings, overrides)
     d = _core.fit_camera(_positions(motion_or_positions), roles,
                          np.asarray(view, dtype=np.float64), float(height), int(first),
-                         None if last is None else int(last), dataclasses.asdict(s))
+                         None if last is None else int(last), s)
     return _camera(d)
 
 
@@ -408,8 +355,8 @@ def plan_cuts(
         if not isinstance(motion_or_positions, _core.Motion):
             raise TypeError("fps is required when positions are given as an array")
         fps = motion_or_positions.fps
-    cs = _with_overrides(cuts, CutSettings, {}, "cuts")
-    vs = _with_overrides(view, ViewSettings, {}, "view")
+    cs = with_overrides(cuts, CutSettings, {})
+    vs = with_overrides(view, ViewSettings, {})
     keys = [int(k) for k in keyposes]
     if camera is not None:
         d = _core.single_camera_plan(_camera_dict(camera), int(positions.shape[0]), keys,
@@ -418,7 +365,7 @@ def plan_cuts(
     if height is None:
         height = float(_core.character_height(positions))
     d = _core.plan_cuts(positions, roles, _speed(speed), keys, float(fps), float(height),
-                        dataclasses.asdict(cs), dataclasses.asdict(vs), _face(face_directions))
+                        cs, vs, _face(face_directions))
     return _plan(d, cs, vs)
 
 

@@ -121,8 +121,8 @@ TEST_CASE("settings: a wrong name, type or value names the setting and its range
 
 namespace {
 
-// Struct has a validate() of its own (a stage's settings); TimingSettings and Settings rows
-// are checked by Settings::validate alone.
+// Struct has a validate() of its own (a stage's settings); the conversion-wide rows of
+// Settings itself (analysis.fps, method) are checked by Settings::validate alone.
 template <class T, class = void>
 struct has_validate : std::false_type {};
 template <class T>

@@ -112,34 +112,70 @@ def test_every_setting_in_the_blender_table():
         assert b.default == info["default"]
 
 
-def test_the_stage_dataclasses_default_as_the_table():
-    """The per-stage Python settings (monaca.partition.InbetweenSettings, …) default to the
-    table's value for every field the table has (the drift issue 19 found: a stage class
-    defaulting to natural_cubic while the conversion used catmull_rom)."""
-    import dataclasses
+def _stage_classes():
+    from monaca import analysis, defects, extremes, fast_motion, partition, pose_edit, schedule, view
 
-    from monaca import analysis, defects, extremes, partition, pose_edit, view
+    return [analysis.KeyposeSettings, analysis.ContactSettings, defects.DefectSettings, extremes.ExtremeSettings,
+            view.ViewSettings, view.CutSettings, partition.InbetweenSettings, fast_motion.FastMotionSettings,
+            schedule.TimingSettings, pose_edit.PoseEditSettings]
 
-    table = {i["name"]: i["default"] for i in INFOS}
-    renamed = {"keyposes.tpose_guard": None}  # nested in the core (tpose.enabled)
-    checked = 0
-    for cls, prefix, names in [
-        (analysis.KeyposeSettings, "keyposes", {}),
-        (analysis.ContactSettings, "contacts", {}),
-        (defects.DefectSettings, "defects", {}),
-        (extremes.ExtremeSettings, "keyposes", {"enabled": "keyposes.extremes", "prominence": "keyposes.extreme_prominence",
-                                                "separation": "keyposes.extreme_separation"}),
-        (partition.InbetweenSettings, "inbetweens", {}),
-        (pose_edit.PoseEditSettings, "pose_edit", {}),
-        (view.ViewSettings, "view", {}),
-        (view.CutSettings, "cuts", {}),
-    ]:
-        for f in dataclasses.fields(cls):
-            dotted = names.get(f.name, f"{prefix}.{f.name}")
-            if dotted not in table or dotted in renamed:
-                continue
-            default = f.default if f.default is not dataclasses.MISSING else f.default_factory()  # type: ignore[misc]
-            assert default == pytest.approx(table[dotted]) if isinstance(default, float) else default == table[dotted], \
-                (cls.__name__, f.name)
-            checked += 1
-    assert checked >= 40
+
+def test_the_stage_classes_are_the_table():
+    """The per-stage Python settings (monaca.analysis.KeyposeSettings, …) are the table: every
+    row but the conversion-wide ones is a field of exactly one class, with the table's
+    default, its type and its range (validate() names the setting just outside it); the
+    stubs list every field (the drift issue 19 found: a stage class defaulting to
+    natural_cubic while the conversion used catmull_rom, fields no caller could set)."""
+    table = {i["name"]: i for i in INFOS}
+    stubs = (ROOT / "python" / "monaca" / "_core.pyi").read_text()
+    seen = []
+    for cls in _stage_classes():
+        default = cls()
+        for field in cls.field_names():
+            name = cls.setting_name(field)
+            info = table[name]
+            seen.append(name)
+            value = getattr(default, field)
+            assert value == info["default"] and type(value).__name__ == {"choice": "str"}.get(info["type"], info["type"]), \
+                (cls.__name__, field)
+            assert re.search(rf"def {field}\(self\) -> {type(value).__name__}:", stubs), (cls.__name__, field)
+            assert f"{field}: {type(value).__name__} = {value!r}" in cls.__init__.__doc__
+            changed = default.replace(**{field: _other(info)})
+            assert getattr(changed, field) == _other(info) and changed != default
+            if info["type"] in ("float", "int"):
+                step = 1 if info["type"] == "int" else max(abs(info["max"]), 1.0) * 1e-6
+                for bad in (info["min"] - step, info["max"] + step):
+                    bad = int(bad) if info["type"] == "int" else bad
+                    with pytest.raises(SettingsError, match=re.escape(name)):
+                        default.replace(**{field: bad}).validate()
+    assert sorted(seen) == sorted(set(table) - {"analysis.fps", "method"})
+
+
+def test_a_stage_class_names_a_wrong_field_or_value():
+    """Keyword construction and replace() name the setting and what it expects; the objects
+    compare, copy and pickle as the dataclasses they replace."""
+    import copy
+    import pickle
+
+    from monaca.analysis import KeyposeSettings
+
+    with pytest.raises(SettingsError, match=r"keyposes\.windw: is not a setting of keyposes \(expected one of count,"):
+        KeyposeSettings(windw=1.0)
+    with pytest.raises(SettingsError, match=r"keyposes\.window: expected a number, got str 'wide'"):
+        KeyposeSettings(window="wide")
+    with pytest.raises(SettingsError, match=r"keyposes\.count: expected an integer, got float 2\.5"):
+        KeyposeSettings(count=2.5)
+    with pytest.raises(SettingsError, match=r"keyposes\.tpose_guard: expected True or False, got int 1"):
+        KeyposeSettings(tpose_guard=1)
+    with pytest.raises(SettingsError, match=r"keyposes\.filter_edge: unknown value 'wrap'; expected one of 'reflect', 'nearest'"):
+        KeyposeSettings(filter_edge="wrap")
+    s = KeyposeSettings(window=2.0, tpose_guard=False)
+    s.count = 4
+    with pytest.raises(SettingsError, match=r"keyposes\.count: expected an integer"):
+        s.count = "4"
+    assert s.to_dict() == {**KeyposeSettings().to_dict(), "window": 2.0, "tpose_guard": False, "count": 4}
+    assert pickle.loads(pickle.dumps(s)) == s and copy.deepcopy(s) == s and copy.copy(s) is not s
+    assert s != KeyposeSettings() and s != s.to_dict()
+    assert repr(s).startswith("KeyposeSettings(count=4, filter_sigma=0.05,")
+    with pytest.raises(TypeError):
+        hash(s)

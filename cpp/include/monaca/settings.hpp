@@ -56,6 +56,9 @@ struct TimingSettings {
     /// frame). Default 2: twice the interval's koma, taken from the interval's spare slots
     /// first and from its in-betweens only when there are none.
     int extreme_hold = 2;
+
+    /// Throws SettingsError naming the first field outside its range ("timing.koma").
+    void validate() const;
 };
 
 struct Settings {
