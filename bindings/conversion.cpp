@@ -131,6 +131,10 @@ void bind_conversion(py::module_& m) {
             // The camera as the settings carry it, so its fields are read and named as there.
             c.get().set_camera(parse_settings("{\"camera\": " + camera_json + "}", "settings").camera);
         }, py::arg("camera_json"), "The camera's JSON object, or 'null' for the automatic views again.")
+        .def("set_cut_plan", [](PyConversion& c, const std::string& plan_json) {
+            // The plan as the settings carry it ("cuts.plan"), so its fields are read and named as there.
+            c.get().set_cut_plan(parse_settings("{\"cuts\": {\"plan\": " + plan_json + "}}", "settings").cut_plan);
+        }, py::arg("plan_json"), "The plan's JSON list of {\"first_frame\", \"camera\"}; '[]' for the automatic cuts again.")
         .def("set_contact_spans", [](PyConversion& c,
                                      const std::optional<std::array<std::vector<std::pair<int, int>>, 2>>& spans) {
             std::optional<std::array<std::vector<FrameRange>, 2>> feet;

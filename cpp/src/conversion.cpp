@@ -435,6 +435,7 @@ void inputs_cuts(const Settings& from, Settings& to) {
     to.face_joint = from.face_joint;
     to.face_axis = from.face_axis;
     to.camera = from.camera;
+    to.cut_plan = from.cut_plan;
     to.view = from.view;
     to.cuts = from.cuts;
 }
@@ -443,6 +444,8 @@ void validate_cuts(const State& s) {
     s.settings.view.validate();
     s.settings.cuts.validate();
     if (s.settings.camera) s.settings.camera->validate();
+    // A host cut's key pose is known now that "keyposes" has run.
+    if (!s.settings.cut_plan.empty()) host_cut_starts(s.settings.cut_plan, s.an().keyposes.keyposes);
     if (!s.settings.face_joint.empty() && s.work().skeleton().find(s.settings.face_joint) < 0)
         throw SettingsError("face.joint", "no joint named '" + s.settings.face_joint + "'");
 }
@@ -474,10 +477,21 @@ void run_cuts(State& s) {
     // interval here, so that the planner's interval indices are the schedule's. A seam's
     // interval (last frame of one take to the first of the next) joins the last cut of the
     // take before it; frames after the last take join the last cut.
+    // A host's cut plan (§6 (D)): each key interval's camera, by the host cut it falls in.
+    const bool host_plan = !settings.cut_plan.empty();
+    std::vector<Camera> host_cameras;
+    std::vector<int> host_camera_of_interval;
+    if (host_plan) {
+        const std::vector<int> starts = host_cut_starts(settings.cut_plan, keys);
+        for (const HostCut& c : settings.cut_plan) host_cameras.push_back(c.camera);
+        host_camera_of_interval.assign(static_cast<std::size_t>(K), 0);
+        for (std::size_t c = 0; c < starts.size(); ++c)
+            std::fill(host_camera_of_interval.begin() + starts[c], host_camera_of_interval.end(), static_cast<int>(c));
+    }
     {
         const bool whole = takes.size() == 1 && last == F - 1;
         ViewAnalysis views;
-        if (!settings.camera) views = analyse_views(an.world, an.roles, face, s.threads);
+        if (!settings.camera && !host_plan) views = analyse_views(an.world, an.roles, face, s.threads);
         int interval_base = 0;
         for (std::size_t t = 0; t < takes.size(); ++t) {
             const int f0 = t == 0 ? 0 : takes[t].first, f1 = takes[t].last;
@@ -488,6 +502,10 @@ void run_cuts(State& s) {
             CutPlan plan;
             if (settings.camera) {
                 plan = single_camera_plan(*settings.camera, f1 - f0 + 1, tk, fps);
+            } else if (host_plan) {
+                const auto from = host_camera_of_interval.begin() + interval_base;
+                plan = fixed_camera_plan(host_cameras, std::vector<int>(from, from + static_cast<std::ptrdiff_t>(tk.size()) - 1),
+                                         f1 - f0 + 1, tk, fps);
             } else if (whole) {
                 plan = plan_cuts(an.world, an.roles, views, speed, tk, fps, H, settings.cuts, settings.view);
             } else {
@@ -988,6 +1006,14 @@ void Conversion::set_camera(const std::optional<Camera>& camera) {
     State& s = checked(state_);
     if (camera) camera->validate();
     s.settings.camera = camera;
+}
+
+void Conversion::set_cut_plan(const std::vector<HostCut>& plan) {
+    State& s = checked(state_);
+    Settings next = s.settings;
+    next.cut_plan = plan;
+    next.validate();
+    s.settings.cut_plan = plan;
 }
 
 void Conversion::set_contact_spans(const std::optional<std::array<std::vector<FrameRange>, 2>>& spans) {

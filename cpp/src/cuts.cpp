@@ -326,18 +326,65 @@ CutPlan single_camera_plan(const Camera& camera, int num_frames, const std::vect
     camera.validate();
     check_fps(fps);
     if (num_frames <= 0) throw InputError("positions: the clip has no frames");
+    const std::size_t intervals = interval_bounds(keyposes, num_frames).size() - 1;
+    return fixed_camera_plan({camera}, std::vector<int>(intervals, 0), num_frames, keyposes, fps);
+}
+
+std::vector<int> host_cut_starts(const std::vector<HostCut>& plan, const std::vector<int>& keyposes) {
+    if (keyposes.size() < 2) throw SettingsError("keyposes", "a cut plan needs at least two key poses");
+    std::vector<int> starts;
+    starts.reserve(plan.size());
+    for (std::size_t c = 0; c < plan.size(); ++c) {
+        const int f = plan[c].first_frame;
+        const auto after = std::lower_bound(keyposes.begin(), keyposes.end(), f);
+        std::size_t k = static_cast<std::size_t>(after - keyposes.begin());
+        if (k == keyposes.size() || (k > 0 && f - keyposes[k - 1] <= keyposes[k] - f)) --k;
+        if (c == 0) k = 0;
+        const std::string name = "cuts.plan[" + std::to_string(c) + "]";
+        if (c > 0 && static_cast<int>(k) <= starts.back())
+            throw SettingsError(name, "starts at frame " + std::to_string(f) + ", whose nearest key pose (" +
+                                          std::to_string(keyposes[k]) + ") is where cuts.plan[" + std::to_string(c - 1) +
+                                          "] (frame " + std::to_string(plan[c - 1].first_frame) +
+                                          ") already starts; a cut changes camera only at a key pose");
+        if (k + 1 == keyposes.size())
+            throw SettingsError(name, "starts at frame " + std::to_string(f) + ", nearest the clip's last key pose (" +
+                                          std::to_string(keyposes[k]) + "): the cut would show nothing");
+        starts.push_back(static_cast<int>(k));
+    }
+    return starts;
+}
+
+CutPlan fixed_camera_plan(const std::vector<Camera>& cameras, const std::vector<int>& camera_of_interval,
+                          int num_frames, const std::vector<int>& keyposes, double fps) {
+    for (const Camera& c : cameras) c.validate();
+    check_fps(fps);
+    if (num_frames <= 0) throw InputError("positions: the clip has no frames");
     const std::vector<int> bounds = interval_bounds(keyposes, num_frames);
+    const int intervals = static_cast<int>(bounds.size()) - 1;
+    if (static_cast<int>(camera_of_interval.size()) != intervals)
+        throw SettingsError("camera_of_interval", "expected one camera per key interval (" + std::to_string(intervals) +
+                                                      "), got " + std::to_string(camera_of_interval.size()));
+    for (int i : camera_of_interval)
+        if (i < 0 || i >= static_cast<int>(cameras.size()))
+            throw SettingsError("camera_of_interval", "camera " + std::to_string(i) + " is not one of the " +
+                                                          std::to_string(cameras.size()) + " cameras");
     CutPlan plan;
-    PlannedCut c;
-    c.frames = {0, num_frames - 1};
-    c.intervals = {0, static_cast<int>(bounds.size()) - 2};
-    const Vec3 back = camera.position - camera.target;
-    const double h = std::hypot(back.x, back.z);
-    c.view = h > 1e-12 * glm::length(back) ? Vec3(back.x / h, 0.0, back.z / h)
-                                           : Vec3(0.0, 0.0, 1.0);
-    c.camera = camera;
-    c.duration = num_frames / fps;
-    plan.cuts.push_back(c);
+    for (int first = 0; first < intervals;) {
+        int last = first;
+        while (last + 1 < intervals && camera_of_interval[last + 1] == camera_of_interval[first]) ++last;
+        const Camera& camera = cameras[static_cast<std::size_t>(camera_of_interval[first])];
+        PlannedCut c;
+        c.frames = {bounds[static_cast<std::size_t>(first)],
+                    last + 1 == intervals ? num_frames - 1 : bounds[static_cast<std::size_t>(last) + 1] - 1};
+        c.intervals = {first, last};
+        const Vec3 back = camera.position - camera.target;
+        const double h = std::hypot(back.x, back.z);
+        c.view = h > 1e-12 * glm::length(back) ? Vec3(back.x / h, 0.0, back.z / h) : Vec3(0.0, 0.0, 1.0);
+        c.camera = camera;
+        c.duration = c.frames.length() / fps;
+        plan.cuts.push_back(c);
+        first = last + 1;
+    }
     return plan;
 }
 

@@ -172,6 +172,23 @@ Vec3 vec_from(const Json& j, const std::string& name) {
     return v;
 }
 
+Camera camera_from(const Json& value, const std::string& name) {
+    Camera c;
+    if (!value.is_object()) throw SettingsError(name, "expected an object");
+    for (const auto& kv : value.items()) {
+        const std::string& k = kv.key();
+        const Json& v = kv.value();
+        if (k == "position") c.position = vec_from(v, name + ".position");
+        else if (k == "target") c.target = vec_from(v, name + ".target");
+        else if (k == "up") c.up = vec_from(v, name + ".up");
+        else if (k == "fov_deg" && v.is_number()) c.fov_deg = v.get<double>();
+        else if (k == "orthographic" && v.is_boolean()) c.orthographic = v.get<bool>();
+        else if (k == "ortho_scale" && v.is_number()) c.ortho_scale = v.get<double>();
+        else throw SettingsError(name + "." + k, "unknown field or wrong type");
+    }
+    return c;
+}
+
 std::vector<int> ints_from(const Json& j, const std::string& name) {
     if (!j.is_array()) throw SettingsError(name, "expected a list of frame numbers");
     std::vector<int> out;
@@ -284,6 +301,20 @@ void Settings::validate() const {
     timing.validate();
     pose_edit.validate();
     if (camera) camera->validate();
+    for (std::size_t c = 0; c < cut_plan.size(); ++c) {
+        const std::string p = "cuts.plan[" + std::to_string(c) + "]";
+        if (camera) throw SettingsError("cuts.plan", "cannot be combined with camera (one camera for every cut)");
+        if (cut_plan[c].first_frame < 0) throw SettingsError(p + ".first_frame", "must be a frame (0 or more)");
+        if (c > 0 && cut_plan[c].first_frame <= cut_plan[c - 1].first_frame)
+            throw SettingsError(p + ".first_frame", "cuts must start at increasing frames: " +
+                                                        std::to_string(cut_plan[c].first_frame) + " follows " +
+                                                        std::to_string(cut_plan[c - 1].first_frame));
+        try {
+            cut_plan[c].camera.validate();
+        } catch (const SettingsError& e) {
+            throw SettingsError(p + "." + e.parameter(), std::string(e.what()).substr(e.parameter().size() + 2));
+        }
+    }
     for (std::size_t i = 0; i < intervals.size(); ++i) {
         const IntervalOverride& o = intervals[i];
         const std::string p = "intervals[" + std::to_string(i) + "]";
@@ -307,6 +338,8 @@ Json settings_json(const Settings& s) {
     root["keyposes"]["fixed"] = s.fixed_keyposes;
     root["keyposes"]["frames"] = s.keyposes_frames;
     root["camera"] = s.camera ? camera_to_json(*s.camera) : Json();
+    Json& plan = root["cuts"]["plan"] = Json::array();
+    for (const HostCut& c : s.cut_plan) plan.push_back(Json{{"first_frame", c.first_frame}, {"camera", camera_to_json(c.camera)}});
     root["face"] = Json{{"joint", s.face_joint}, {"axis", vec3(s.face_axis)}};
     Json& spans = root["contacts"]["spans"];
     if (s.contact_spans) {
@@ -347,21 +380,9 @@ Settings settings_from(const Json& j) {
         const Json& value = gv.value();
         if (group == "camera") {
             if (value.is_null()) continue;
-            Camera c;
             if (!value.is_object()) throw SettingsError("camera", "expected an object or null");
-            for (const auto& kv : value.items()) {
-                const std::string& k = kv.key();
-                const Json& v = kv.value();
-                if (k == "position") c.position = vec_from(v, "camera.position");
-                else if (k == "target") c.target = vec_from(v, "camera.target");
-                else if (k == "up") c.up = vec_from(v, "camera.up");
-                else if (k == "fov_deg" && v.is_number()) c.fov_deg = v.get<double>();
-                else if (k == "orthographic" && v.is_boolean()) c.orthographic = v.get<bool>();
-                else if (k == "ortho_scale" && v.is_number()) c.ortho_scale = v.get<double>();
-                else throw SettingsError("camera." + k, "unknown field or wrong type");
-            }
-            c.validate();
-            s.camera = c;
+            s.camera = camera_from(value, "camera");
+            s.camera->validate();
         } else if (group == "face") {
             if (!value.is_object()) throw SettingsError("face", "expected {\"joint\": name, \"axis\": [x, y, z]}");
             for (const auto& kv : value.items()) {
@@ -440,6 +461,29 @@ Settings settings_from(const Json& j) {
                         }
                     }
                     s.contact_spans = feet;
+                } else if (group == "cuts" && k == "plan") {
+                    if (!v.is_array()) throw SettingsError("cuts.plan", "expected a list of {\"first_frame\": frame, \"camera\": {…}}");
+                    for (std::size_t c = 0; c < v.size(); ++c) {
+                        const std::string p = "cuts.plan[" + std::to_string(c) + "]";
+                        if (!v[c].is_object()) throw SettingsError(p, "expected {\"first_frame\": frame, \"camera\": {…}}");
+                        HostCut cut;
+                        bool has_frame = false, has_camera = false;
+                        for (const auto& item : v[c].items()) {
+                            if (item.key() == "first_frame") {
+                                const std::vector<int> f = ints_from(Json::array({item.value()}), p + ".first_frame");
+                                cut.first_frame = f[0];
+                                has_frame = true;
+                            } else if (item.key() == "camera") {
+                                cut.camera = camera_from(item.value(), p + ".camera");
+                                has_camera = true;
+                            } else {
+                                throw SettingsError(p + "." + item.key(), "unknown field; a cut has first_frame and camera");
+                            }
+                        }
+                        if (!has_frame) throw SettingsError(p + ".first_frame", "is required");
+                        if (!has_camera) throw SettingsError(p + ".camera", "is required");
+                        s.cut_plan.push_back(cut);
+                    }
                 } else if (group == "keyposes" && k == "fixed") s.fixed_keyposes = ints_from(v, "keyposes.fixed");
                 else if (group == "keyposes" && k == "frames") s.keyposes_frames = ints_from(v, "keyposes.frames");
                 else set_from_json(s, group + "." + k, v);

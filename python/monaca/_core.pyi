@@ -1459,6 +1459,10 @@ class Conversion:
         """
         (left, right) lists of inclusive (first, last) working frames, or None.
         """
+    def set_cut_plan(self, plan_json: str) -> None:
+        """
+        The plan's JSON list of {"first_frame", "camera"}; '[]' for the automatic cuts again.
+        """
     def set_keyposes(self, frames: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex]) -> None:
         ...
     def set_settings(self, settings_json: str) -> None:

@@ -123,6 +123,22 @@ class Conversion:
         """
         self._core.set_camera(json.dumps(None if camera is None else _plain(camera)))
 
+    def set_cut_plan(self, plan: Sequence[Tuple[int, Mapping[str, Any]]]) -> None:
+        """The host's own cuts (``cuts.plan``, paper §6 (D)), from ``cuts`` on: ``(first_frame,
+        camera)`` pairs, frames at the working rate and increasing, each camera as the
+        ``camera`` setting (or a :class:`monaca.view.Camera`). Each camera is used as is from
+        the key pose nearest its frame to the next cut's; the first also shows the frames
+        before. An empty plan gives the automatic views and cuts again.
+
+        Raises:
+            SettingsError (``"cuts.plan[i]..."``): frames not increasing, a camera that cannot
+            project, a plan beside a ``camera``; when ``cuts`` runs, two cuts nearest the same
+            key pose or a cut nearest the clip's last one.
+        """
+        cuts = [{"first_frame": int(f), "camera": _plain(cam.to_dict() if hasattr(cam, "to_dict") else cam)}
+                for f, cam in plan]
+        self._core.set_cut_plan(json.dumps(cuts))
+
     def set_contact_spans(self, spans: Optional[ContactSpans]) -> None:
         """The user's foot contact spans (left, right), from ``contacts`` on; None = the
         detected spans again.
@@ -159,7 +175,8 @@ class Conversion:
         """The cuts and cameras on the source frames (as :func:`monaca.view.plan_cuts` gives
         them), once ``cuts`` has run (no cuts before)."""
         s = self.settings.to_dict()
-        return _plan(self._core.cut_plan(), CutSettings(**s["cuts"]), ViewSettings(**s["view"]))
+        cuts = CutSettings(**{k: s["cuts"][k] for k in CutSettings.field_names()})  # not the host's plan
+        return _plan(self._core.cut_plan(), cuts, ViewSettings(**s["view"]))
 
     @property
     def schedule(self) -> Schedule:

@@ -161,6 +161,67 @@ TEST_CASE("stage jobs: the user's camera after the key poses equals convert() wi
     CHECK(c.run_count("inbetweens") == 1);  // it had not run before the camera changed
 }
 
+TEST_CASE("stage jobs: the host's cut plan after the key poses equals convert() with cuts.plan") {
+    const Motion motion = walking();
+    Conversion c(motion);
+    c.run_until("keyposes");
+    const std::vector<int> keys = c.analysis().keyposes.keyposes;
+    REQUIRE(keys.size() >= 4);
+    Camera front, side;
+    front.position = Vec3(10.0, 20.0, 150.0);
+    front.target = Vec3(10.0, 15.0, 0.0);
+    side.position = Vec3(160.0, 25.0, 10.0);
+    side.target = Vec3(10.0, 15.0, 0.0);
+    // The second cut a frame after key 2: it starts at key 2, the nearest.
+    c.set_cut_plan({HostCut{5, front}, HostCut{keys[2] + 1, side}});
+    c.run();
+    Settings s;
+    s.cut_plan = c.settings().cut_plan;
+    check_same(convert(motion, s), c);
+    const Schedule& sch = c.schedule();
+    REQUIRE(sch.cuts.size() == 2);
+    CHECK(sch.cuts[0].camera.position == front.position);
+    CHECK(sch.cuts[1].camera.position == side.position);
+    CHECK(sch.cuts[0].out_start == 0);
+    int key2_out = -1;
+    for (const Drawing& d : sch.drawings)
+        if (d.role == DrawingRole::Key && d.interval == 2 && d.source_frame == keys[2]) key2_out = d.out_frame;
+    CHECK(sch.cuts[1].out_start == key2_out);
+    for (const Drawing& d : sch.drawings) CHECK(d.cut == (d.interval >= 2 ? 1 : 0));
+    // The plan survives the settings JSON.
+    CHECK(format_settings(parse_settings(format_settings(s))) == format_settings(s));
+    CHECK(parse_settings(format_settings(s)).cut_plan.size() == 2);
+    CHECK(c.run_count("keyposes") == 1);
+    c.set_cut_plan({});
+    c.run();
+    check_same(convert(motion), c);
+}
+
+TEST_CASE("host cuts start at the nearest key pose, the earlier of two equally near; two at one key are an error") {
+    Camera cam;
+    const std::vector<int> keys{0, 10, 20, 40};
+    const auto starts = [&](std::vector<int> frames) {
+        std::vector<HostCut> plan;
+        for (int f : frames) plan.push_back(HostCut{f, cam});
+        return host_cut_starts(plan, keys);
+    };
+    CHECK(starts({7}) == std::vector<int>{0});
+    CHECK(starts({0, 14, 29}) == std::vector<int>{0, 1, 2});
+    CHECK(starts({0, 15}) == std::vector<int>{0, 1});  // a tie: the earlier key
+    CHECK(starts({0, 16}) == std::vector<int>{0, 2});
+    CHECK_THROWS_WITH_AS(starts({0, 12, 14}), doctest::Contains("cuts.plan[2]: starts at frame 14, whose nearest key pose (10)"),
+                         SettingsError);
+    CHECK_THROWS_WITH_AS(starts({0, 35}), doctest::Contains("cuts.plan[1]: starts at frame 35, nearest the clip's last key pose"),
+                         SettingsError);
+    const CutPlan plan = fixed_camera_plan({cam, cam}, {0, 1, 1}, 41, keys, 120.0);
+    REQUIRE(plan.cuts.size() == 2);
+    CHECK(plan.cuts[0].frames == FrameRange{0, 9});
+    CHECK(plan.cuts[1].frames == FrameRange{10, 40});
+    CHECK(plan.cuts[1].intervals == FrameRange{1, 2});
+    CHECK_THROWS_AS(fixed_camera_plan({cam}, {0, 1, 0}, 41, keys, 120.0), SettingsError);
+    CHECK_THROWS_AS(fixed_camera_plan({cam}, {0, 0}, 41, keys, 120.0), SettingsError);
+}
+
 TEST_CASE("stage jobs: an unchanged stage is not run again; a changed setting re-runs its stage and the later ones") {
     const Motion motion = walking();
     Conversion c(motion);
@@ -244,6 +305,13 @@ TEST_CASE("stage jobs: bad changes throw SettingsError naming the setting and ch
     Camera bad;
     bad.target = bad.position;
     throws_naming([&] { c.set_camera(bad); }, "camera.target");
+    Camera good;
+    throws_naming([&] { c.set_cut_plan({HostCut{0, good}, HostCut{30, bad}}); }, "cuts.plan[1].camera.target");
+    throws_naming([&] { c.set_cut_plan({HostCut{20, good}, HostCut{20, good}}); }, "cuts.plan[1].first_frame");
+    throws_naming([&] { c.set_cut_plan({HostCut{-1, good}}); }, "cuts.plan[0].first_frame");
+    c.set_camera(good);
+    throws_naming([&] { c.set_cut_plan({HostCut{0, good}}); }, "cuts.plan");
+    c.set_camera(std::nullopt);
     throws_naming([&] { c.set_threads(kMaxThreads + 1); }, "threads");
     throws_naming([&] { c.run_until("in-betweens"); }, "stage");
     throws_naming([&] { (void)c.take_result(); }, "stage");
@@ -252,6 +320,7 @@ TEST_CASE("stage jobs: bad changes throw SettingsError naming the setting and ch
     throws_naming([&] { c.set_settings(s); }, "timing.koma");
     CHECK(c.settings().keyposes_frames.empty());
     CHECK_FALSE(c.settings().camera);
+    CHECK(c.settings().cut_plan.empty());
     CHECK(c.settings().timing.koma == 3);
     CHECK(c.next_stage() == "cuts");
 

@@ -117,6 +117,34 @@ def test_set_camera_and_contact_spans_are_the_settings(motion: monaca.Motion) ->
     same(c.result(), monaca.convert(motion, threads=1))
 
 
+def test_set_cut_plan_is_the_setting(motion: monaca.Motion, reference: monaca.ConversionResult) -> None:
+    """The host's own cuts (paper §6 (D)): each camera from the key pose nearest its frame,
+    exactly as the cuts.plan setting gives them."""
+    keys = list(reference.schedule.keyposes)
+    front: Dict[str, Any] = {"position": [0.0, 100.0, 500.0], "target": [0.0, 90.0, 0.0]}
+    side = monaca.view.Camera(position=[500.0, 110.0, 0.0], target=[0.0, 90.0, 0.0])
+    c = monaca.Conversion(motion, threads=1)
+    c.run_until("keyposes")
+    c.set_cut_plan([(0, front), (keys[2] + 3, side)])
+    assert c.next_stage() == "cuts"
+    c.run()
+    r = c.result()
+    plan = [{"first_frame": 0, "camera": front}, {"first_frame": keys[2] + 3, "camera": side.to_dict()}]
+    same(r, monaca.convert(motion, monaca.Settings({"cuts": {"plan": plan}}), threads=1))
+    assert [c_.camera.position for c_ in r.schedule.cuts] == [(0.0, 100.0, 500.0), (500.0, 110.0, 0.0)]
+    assert all(d.cut == (1 if d.interval >= 2 else 0) for d in r.schedule.drawings)
+    assert r.schedule.settings["cuts"]["plan"][1]["first_frame"] == keys[2] + 3
+    # Two cuts nearest one key pose: refused when the cuts stage knows the keys.
+    c.set_cut_plan([(0, front), (keys[2], side), (keys[2] + 1, front)])
+    with pytest.raises(monaca.SettingsError) as e:
+        c.run()
+    assert e.value.parameter == "cuts.plan[2]" and f"nearest key pose ({keys[2]})" in str(e.value)
+    assert c.next_stage() == "cuts"
+    c.set_cut_plan([])
+    c.run()
+    same(c.result(), reference)
+
+
 def test_bad_input_names_the_setting(motion: monaca.Motion) -> None:
     c = monaca.Conversion(motion)
     cases = [
@@ -126,6 +154,9 @@ def test_bad_input_names_the_setting(motion: monaca.Motion) -> None:
         (lambda: c.set_keyposes([-1, 5]), "keyposes.frames"),
         (lambda: c.set_camera({"position": [0, 1, 2], "target": [0, 1, 2]}), "camera.target"),
         (lambda: c.set_camera({"lens": 50}), "camera.lens"),
+        (lambda: c.set_cut_plan([(10, {"position": [0, 1, 2]}), (5, {"position": [0, 1, 2]})]), "cuts.plan[1].first_frame"),
+        (lambda: c.set_cut_plan([(0, {"position": [0, 1, 2], "target": [0, 1, 2]})]), "cuts.plan[0].camera.target"),
+        (lambda: c.set_cut_plan([(0, {"lens": 50})]), "cuts.plan[0].camera.lens"),
         (lambda: c.set_contact_spans([[(5, 2)], []]), "contacts.spans"),
         (lambda: c.set_contact_spans([[(0, 2)]]), "contacts.spans"),
         (lambda: c.set_threads(-1), "threads"),

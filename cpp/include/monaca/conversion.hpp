@@ -99,6 +99,11 @@ public:
     /// The user's camera ("camera", used as is for every cut, §6 (D)), from "cuts" on;
     /// nullopt = the automatic views and cuts again.
     void set_camera(const std::optional<Camera>& camera);
+    /// The host's own cuts ("cuts.plan", §6 (D); cuts.hpp HostCut), from "cuts" on: each
+    /// camera used as is from the key pose nearest its frame; empty = the automatic views and
+    /// cuts again. Not with set_camera's camera. Whether each cut's key pose is distinct is
+    /// checked when "cuts" runs (the key poses are known then).
+    void set_cut_plan(const std::vector<HostCut>& plan);
     /// The user's foot contact spans (left, right; "contacts.spans", §6 (B)), from
     /// "contacts" on; nullopt = the detected spans again. Each span first <= last, inside
     /// the clip's working frames.

@@ -126,4 +126,30 @@ CutPlan plan_cuts(const Positions& world, const RoleMap& roles, const std::vecto
 CutPlan single_camera_plan(const Camera& camera, int num_frames,
                            const std::vector<int>& keyposes, double fps);
 
+/// One cut of a host's own cut plan ("cuts.plan", paper §6 (D): the artist picks the shots):
+/// its camera, used as is, from the key pose nearest `first_frame` (a working-rate source
+/// frame; of two equally near keys the earlier) to the next host cut's key pose. A cut
+/// changes camera only at a key pose, as the automatic cuts do (Algorithm 3 cuts between
+/// key intervals), so a host's frame is moved to the nearest one.
+struct HostCut {
+    int first_frame = 0;
+    Camera camera;
+};
+
+/// The key interval each host cut starts at: its nearest key pose's, the first cut's 0
+/// whatever its frame (it also shows the frames before). `plan` is not empty, its frames
+/// strictly increasing; `keyposes` strictly increasing, at least two. Throws
+/// SettingsError("cuts.plan[c]") when cut c's nearest key is an earlier cut's or the clip's
+/// last (it would show nothing), naming the frames and the key.
+std::vector<int> host_cut_starts(const std::vector<HostCut>& plan, const std::vector<int>& keyposes);
+
+/// The plan for cameras given by the caller: key interval i (of `keyposes` as plan_cuts
+/// reads them, frames 0 and F − 1 added when missing) shown by
+/// cameras[camera_of_interval[i]] as is, each run of intervals with one camera one cut;
+/// single_camera_plan is the case of one camera. `line` is left at its default. Throws
+/// SettingsError for a bad camera, fps or keyposes, or a camera index per interval that is
+/// missing or out of range.
+CutPlan fixed_camera_plan(const std::vector<Camera>& cameras, const std::vector<int>& camera_of_interval,
+                          int num_frames, const std::vector<int>& keyposes, double fps);
+
 }  // namespace monaca

@@ -75,6 +75,10 @@ struct Settings {
     ViewSettings view;
     CutSettings cuts;
     std::optional<Camera> camera;        ///< a host camera, used as is (no automatic view)
+    /// A host's own cuts ("cuts.plan", cuts.hpp HostCut): cameras used as is, each from the
+    /// key pose nearest its frame, instead of the automatic views and cuts; empty = the
+    /// automatic ones. Not with `camera` (one camera for every cut).
+    std::vector<HostCut> cut_plan;
     /// A host face bone (paper §6 (D)): the face direction is this joint's world rotation
     /// applied to `face_axis` (in the joint's local frame, core axes) instead of the default
     /// shoulder-line normal. Empty = the default.

@@ -200,8 +200,9 @@ def viewpoint(monaca, motion, settings_json: Mapping[str, Any], role_overrides: 
     else:
         c.run_until("keyposes")
         a, s = c.analysis, c.settings.to_dict()
+        cuts = view.CutSettings(**{k: s["cuts"][k] for k in view.CutSettings.field_names()})  # not a host plan
         plan = view.plan_cuts(a.world, a.roles, a.speed, [int(k) for k in a.keyposes], float(c.schedule.source.fps),
-                              float(a.height), cuts=view.CutSettings(**s["cuts"]), view=view.ViewSettings(**s["view"]),
+                              float(a.height), cuts=cuts, view=view.ViewSettings(**s["view"]),
                               face_directions=face_directions, camera=s["camera"])
     a = c.analysis
     tris = [tuple(int(v) for v in t) for t in view.analyse_views(a.world, a.roles, face_directions).triangle_joints]
