@@ -545,6 +545,62 @@ def test_user_camera(addon, bpy_module, synthetic_bvh):
     assert bpy.data.objects.get("MoNACA Camera") is None
 
 
+def test_camera_markers_are_the_cut_plan(addon, bpy_module, synthetic_bvh):
+    """(D) 'My Camera Markers': the cameras bound to the user's markers are the cuts (core
+    cuts.plan), each from the key pose nearest its marker, used as is; the user's markers and
+    cameras are left as they were, and two markers nearest one key pose are a report naming
+    the marker."""
+    bpy = bpy_module
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    arm = prepare(bpy, synthetic_bvh, 120.0)
+    scene = bpy.context.scene
+    start = int(arm.animation_data.action.frame_range[0])  # the source's frame of working frame 0 (120 fps both)
+    assert run(bpy, "convert") == {"FINISHED"}  # the automatic cuts, for the key poses
+    keys = list(last_result(addon, bpy).schedule.keyposes)
+    k3 = start + keys[2]
+
+    def camera(name, location):
+        cam = bpy.data.objects.new(name, bpy.data.cameras.new(name))
+        scene.collection.objects.link(cam)
+        cam.location = location
+        direction = Vector((0.0, 0.0, 1.0)) - cam.location
+        cam.rotation_euler = direction.to_track_quat("-Z", "Y").to_euler()
+        return cam
+
+    from mathutils import Vector
+
+    wide, close = camera("Wide", (0.5, -6.0, 1.2)), camera("Close", (3.0, -2.0, 1.0))
+    bpy.context.view_layer.update()
+    m1 = scene.timeline_markers.new("Wide", frame=start)
+    m1.camera = wide
+    m2 = scene.timeline_markers.new("Close", frame=k3 + 2)
+    m2.camera = close
+    scene.timeline_markers.new("a note", frame=k3 + 5)  # no camera: not a cut
+    user_markers = sorted((m.name, m.frame, m.camera.name if m.camera else "") for m in scene.timeline_markers
+                          if m.name in ("Wide", "Close", "a note"))
+    scene.monaca.camera_mode = "MARKERS"
+    assert run(bpy, "convert") == {"FINISHED"}
+    sched = last_result(addon, bpy).schedule
+    assert list(sched.keyposes) == keys
+    assert len(sched.cuts) == 2
+    np.testing.assert_allclose(sched.cuts[0].camera.position, A @ np.array(wide.location), atol=1e-6)
+    np.testing.assert_allclose(sched.cuts[1].camera.position, A @ np.array(close.location), atol=1e-6)
+    assert all(d.cut == (1 if d.interval >= 2 else 0) for d in sched.drawings)  # from K3, the nearest key
+    assert sorted((m.name, m.frame, m.camera.name if m.camera else "") for m in scene.timeline_markers
+                  if m.name in ("Wide", "Close", "a note")) == user_markers
+    assert wide.animation_data is None and close.animation_data is None
+    out_cam = bpy.data.objects.get("MoNACA Camera")
+    assert out_cam is not None and out_cam.animation_data is not None  # the output's camera, cut on its frames
+
+    m3 = scene.timeline_markers.new("Insert", frame=k3 + 1)
+    m3.camera = wide
+    _report_error(bpy, "convert", "camera marker 'Close' (cuts.plan[2])")
+    scene.timeline_markers.remove(m3)
+    for m in [m for m in scene.timeline_markers if m.camera is not None]:
+        m.camera = None
+    _report_error(bpy, "convert", "needs markers bound to cameras")
+
+
 # ---------------------------------------------------------------------------------------
 # Undo
 # ---------------------------------------------------------------------------------------

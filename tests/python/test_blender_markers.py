@@ -71,3 +71,24 @@ def test_markers_of_a_conversion_name_its_extremes_and_defects() -> None:
     marks = mk.defect_markers(s.defects, lambda fs: fs)
     assert ("spike: repaired", 300) in marks
     assert mk.extreme_points(list(s.keyposes), list(s.keyposes_kind), s.source.num_frames) == extreme
+
+
+def test_camera_markers_as_a_cut_plan():
+    """As Blender switches cameras: the last marker at or before the source's start counts
+    from frame 0, markers at or after its end and the earlier of two on one working frame
+    are left out (with a note each), the rest in frame order."""
+    to_working = lambda f: int(round((f - 10) * 120 / 60))  # the source starts at scene frame 10, 60 fps
+    marks = [(50.0, "late", "cam3"), (2.0, "before", "cam0"), (8.0, "start", "cam1"), (30.0, "mid", "cam2"),
+             (30.2, "mid too", "cam4"), (200.0, "after", "cam5")]
+    plan, notes = mk.camera_marker_plan(marks, to_working, last_frame=300)
+    assert plan == [(0, "start", "cam1"), (40, "mid too", "cam4"), (80, "late", "cam3")]
+    assert any("'before'" in n for n in notes) and any("'mid'" in n and "'mid too'" in n for n in notes)
+    assert any("'after'" in n and "end" in n for n in notes)
+    assert mk.camera_marker_plan([], to_working, 300) == ([], [])
+
+
+def test_plan_entries_are_named_by_their_markers():
+    text = "cuts.plan[2]: starts at frame 40, whose nearest key pose (38) is where cuts.plan[1] (frame 39) already starts"
+    named = mk.name_plan_entries(text, ["A", "B", "C"])
+    assert named.startswith("camera marker 'C' (cuts.plan[2]): ") and "camera marker 'B' (cuts.plan[1])" in named
+    assert mk.name_plan_entries("cuts.plan[5]: x", ["A"]) == "cuts.plan[5]: x"

@@ -1,5 +1,6 @@
 """What the add-on's timeline markers say: key poses with their kind, capture defects, and
-which speed-graph points are extremes. Plain Python: this module never imports bpy, so the
+which speed-graph points are extremes; and what the user's camera markers ask for (a cut
+plan). Plain Python: this module never imports bpy, so the
 names and frames are unit-tested without Blender (tests/python/test_blender_mapping.py);
 :mod:`.io_blender` only creates the markers.
 
@@ -16,6 +17,7 @@ frame. They only mark the source timeline: nothing in the source action changes.
 
 from __future__ import annotations
 
+import re
 from typing import Callable, List, Mapping, Optional, Sequence, Tuple
 
 #: The kind's letter in a key marker's name; valleys (the paper's key poses) have none.
@@ -79,3 +81,39 @@ def extreme_points(keys: Sequence[int], kinds: Sequence[str], num_points: int) -
 
 __all__ = ["KIND_SUFFIX", "SEPARATOR", "DEFECT_LABEL", "key_marker_name", "key_markers", "defect_markers",
            "extreme_points"]
+
+
+def camera_marker_plan(marks: Sequence[Tuple[float, str, object]], to_working: Callable[[float], int],
+                       last_frame: int) -> Tuple[List[Tuple[int, str, object]], List[str]]:
+    """The host's cut plan (core setting ``cuts.plan``) from the scene's markers bound to
+    cameras, Blender's marker camera switching: ``(scene frame, marker name, camera)`` ->
+    ``[(working frame, marker name, camera)]`` in frame order, and notes on markers left out.
+
+    As in Blender, the camera shown at a frame is the last marker's at or before it: of the
+    markers at or before the source's first frame only the last counts (from working frame
+    0); a marker at or after the source's ``last_frame`` (working rate) shows nothing of it
+    and is left out, as is the earlier of two markers on one working frame. The core then
+    starts each camera at the key pose nearest its frame.
+    """
+    ordered = sorted(((float(f), str(n), c) for f, n, c in marks), key=lambda t: (t[0], t[1]))
+    plan: List[Tuple[int, str, object]] = []
+    notes: List[str] = []
+    for frame, name, cam in ordered:
+        w = max(0, int(to_working(frame)))
+        if w >= last_frame:
+            notes.append(f"camera marker {name!r} is at or after the source's end: left out")
+            continue
+        if plan and plan[-1][0] == w:
+            notes.append(f"camera marker {plan[-1][1]!r} is replaced by {name!r} on the same frame")
+            plan.pop()
+        plan.append((w, name, cam))
+    return plan, notes
+
+
+def name_plan_entries(text: str, names: Sequence[str]) -> str:
+    """A core message about ``cuts.plan[i]`` with the marker the entry came from named."""
+    def named(m: "re.Match[str]") -> str:
+        i = int(m.group(1))
+        return f"camera marker {names[i]!r} ({m.group(0)})" if 0 <= i < len(names) else m.group(0)
+
+    return re.sub(r"cuts\.plan\[(\d+)\]", named, text)

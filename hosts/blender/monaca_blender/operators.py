@@ -316,6 +316,8 @@ def settings_json(context, src: Optional[Source], *, automatic_keys: bool = Fals
     sj = st.settings_json(values, keyposes_frames=frames, camera=camera,
                           roles=role_overrides(context, src),
                           intervals=interval_overrides(props, frames or current_keys(props)))
+    if props.camera_mode == "MARKERS" and src is not None:
+        sj.setdefault("cuts", {})["plan"] = marker_cut_plan(context.scene, src, wfps)
     if src is not None and props.face_bone:
         # (D) the face bone: the core turns its axis into per-frame face directions.
         if props.face_bone not in src.rest.names:
@@ -333,6 +335,29 @@ def settings_json(context, src: Optional[Source], *, automatic_keys: bool = Fals
                 spans[feet.index(c.foot)].append([int(c.first), int(c.last)])
         sj.setdefault("contacts", {})["spans"] = spans
     return sj
+
+
+#: The marker names of the last cut plan built from camera markers, so that a core error
+#: about ``cuts.plan[i]`` names the marker (error_text).
+_PLAN_MARKERS: List[str] = []
+
+
+def marker_cut_plan(scene, src: Source, wfps: float) -> List[Dict[str, Any]]:
+    """(D) "My Camera Markers": the user's markers bound to cameras (not the add-on's own
+    cut-camera markers) as the core's ``cuts.plan``, each camera as ``user_camera`` reads it."""
+    made = set(scene.get(io_blender.PROP_MARKERS, []))
+    marks = [(m.frame, m.name, m.camera) for m in scene.timeline_markers
+             if m.camera is not None and f"{m.name}@{m.frame}" not in made]
+    if not marks:
+        raise mapping.MappingError("(D) 'My Camera Markers' needs markers bound to cameras (select a "
+                                   "camera, then Marker > Bind Camera to Markers)")
+    last = int((src.motion.num_frames - 1) * wfps / src.fps)
+    plan, notes = markers.camera_marker_plan(marks, lambda f: src.scene_to_working(f, wfps), last)
+    if not plan:
+        raise mapping.MappingError("(D) every camera marker is at or after the end of the source")
+    src.notes += [n for n in notes if n not in src.notes]
+    _PLAN_MARKERS[:] = [name for _f, name, _c in plan]
+    return [{"first_frame": int(f), "camera": user_camera(scene, cam, src)} for f, _name, cam in plan]
 
 
 def user_camera(scene, cam, src: Optional[Source]) -> Dict[str, Any]:
@@ -423,7 +448,7 @@ def error_text(exc: BaseException) -> str:
     except Exception:
         base = ()
     if isinstance(exc, base + (mapping.MappingError, pipeline.MonacaMissing)):
-        return str(exc)
+        return markers.name_plan_entries(str(exc), _PLAN_MARKERS)
     return f"{type(exc).__name__}: {exc}"
 
 
@@ -895,7 +920,9 @@ def _apply_result(context, monaca, src: Source, result) -> io_blender.WriteRepor
                                           _NamedSource(src.name), nla=props.output_nla)
     io_blender.clear_markers(scene)
     report.markers = io_blender.add_markers(scene, io_blender.schedule_markers(sched, timing))
-    if props.camera_mode == "AUTO" and len(sched.cuts):
+    if props.camera_mode in ("AUTO", "MARKERS") and len(sched.cuts):
+        # The user's camera markers are on the source timeline: the output gets MoNACA's
+        # animated camera cut to the same cameras on the output frames.
         H = float(sched.source.height) or float(monaca.character_height(src.motion.world_positions()))
         cuts = [(float(timing.scene_frames([c.out_start])[0]), c.camera) for c in sched.cuts]
         report.camera, report.cuts = io_blender.write_camera(scene, cuts, H, nla=props.output_nla)

@@ -178,6 +178,10 @@ class MONACA_PT_camera(_StepPanel, Panel):
         layout.prop(props, "camera_mode", expand=True)
         if props.camera_mode == "USER":
             layout.prop(props, "camera")
+        elif props.camera_mode == "MARKERS":
+            bound = sum(1 for m in context.scene.timeline_markers if m.camera is not None)
+            layout.label(text=f"{bound} marker(s) bound to cameras: one cut each, from the nearest key pose",
+                         icon="MARKER_HLT")
         obj = props.character
         if obj is not None and obj.type == "ARMATURE":
             row = layout.row(align=True)

@@ -197,7 +197,10 @@ class MonacaSettings(PropertyGroup):
     camera_mode: EnumProperty(
         name="Camera", default="AUTO",
         items=[("AUTO", "MoNACA Places It", "optimal viewpoint and cuts (paper §4.2, §5.5)"),
-               ("USER", "Use My Camera", "the chosen camera, as is (one cut)")])
+               ("USER", "Use My Camera", "the chosen camera, as is (one cut)"),
+               ("MARKERS", "My Camera Markers",
+                "the cameras bound to the scene's markers (Marker > Bind Camera to Markers), as "
+                "is: one cut per marker, from the key pose nearest it")])
     camera: PointerProperty(name="Camera Object", type=bpy.types.Object, poll=_poll_camera)
     face_bone: StringProperty(name="Face Bone",
                               description="a bone giving the face direction (empty = the "
