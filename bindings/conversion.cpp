@@ -26,6 +26,7 @@ namespace py = pybind11;
 using namespace monaca;
 
 monaca_py::AnyDict result_dict(ConversionResult&& r, const py::object& motion_obj);  // pipeline.cpp
+py::object schedule_object(Schedule&& schedule);                                    // schedule.cpp
 
 namespace {
 
@@ -151,8 +152,8 @@ void bind_conversion(py::module_& m) {
            "The stages' results so far (later fields empty): refers into this conversion.")
         .def("cut_plan", [](const PyConversion& c) { return monaca_py::plan_dict(c.get().analysis().cut_plan); },
              "The cuts and cameras on the source frames as _core.plan_cuts gives them (empty before \"cuts\").")
-        .def_property_readonly("schedule_json", [](const PyConversion& c) { return format_schedule(c.get().schedule()); },
-                               "The schedule as far as the stages run so far fill it (its canonical text).")
+        .def_property_readonly("schedule", [](const PyConversion& c) { return schedule_object(Schedule(c.get().schedule())); },
+                               "The schedule as far as the stages run so far fill it (a copy).")
         .def("result", [](const PyConversion& c) {
             const Conversion& v = c.get();
             if (!v.has_run(Conversion::stage_names().back()))

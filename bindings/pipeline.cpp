@@ -161,10 +161,12 @@ void bind_analysis_class(py::module_& m) {
 
 }  // namespace
 
+py::object schedule_object(Schedule&& schedule);  // schedule.cpp
+
 /// The dict _core.convert returns (also the Conversion's results, conversion.cpp).
 monaca_py::AnyDict result_dict(ConversionResult&& r, const py::object& motion_obj) {
     py::dict out;
-    out["schedule"] = format_schedule(r.schedule);
+    out["schedule"] = schedule_object(std::move(r.schedule));
     out["motion"] = std::move(r.motion);
     out["drawings"] = std::move(r.drawings);
     // The working motion: the caller's own object when it already was at the working rate.

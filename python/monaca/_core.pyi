@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Analysis', 'ContactSettings', 'Conversion', 'Curve2D', 'Curve3D', 'CutSettings', 'Defect', 'DefectSettings', 'Extreme', 'ExtremeSettings', 'FastMotionResult', 'FastMotionSettings', 'InbetweenResult', 'InbetweenSettings', 'KeyposeCandidate', 'KeyposeSettings', 'MORISHIMA_MAX_FRAMES', 'Motion', 'PoseEditSettings', 'ROBERTS_MAX_FRAMES', 'RoleMap', 'Skeleton', 'StageTime', 'TimingSettings', 'ViewAnalysis', 'ViewSettings', 'adjacent_ratio', 'analyse_views', 'apply_fast_motion', 'camera_defaults', 'character_height', 'choose_inbetweens', 'contact_spans', 'convert', 'count_inbetweens', 'detect_defects', 'detect_roles', 'detect_tpose_frame', 'downsample_frames', 'dtw_distance', 'edit_drawings', 'face_directions', 'face_directions_from_bone', 'fastest_frame', 'fit_camera', 'foot_contacts', 'format_bvh', 'format_gltf', 'gaussian_lowpass', 'imaginary_line', 'interval_speed', 'joint_displacements', 'joint_entropy', 'joint_weighting', 'joint_weights', 'key_out_frames', 'limb_extremes', 'limb_names', 'measure_inbetweens', 'morishima_inbetweens', 'morishima_objective', 'morishima_pose_distance', 'name_tokens', 'normalize_schedule', 'normalize_settings', 'optimal_view', 'parse_bvh', 'partition_even', 'partition_tsume', 'peak_prominences', 'plan_cuts', 'plan_interval_twist', 'project', 'read_bvh', 'read_gltf', 'read_schedule_text', 'rebuild_error', 'rebuild_trajectories', 'roberts_error_table', 'roberts_inbetweens', 'roberts_keyframes', 'roberts_segment_error', 'roberts_selection_error', 'role_names', 'root_apexes', 'schedule_id', 'segment_distances', 'select_keyposes', 'select_keyposes_from_speed', 'setting_infos', 'single_camera_plan', 'spacing_conditions', 'speed_distribution', 'torso_twist', 'two_bone_ik', 'validate_camera', 'view_score', 'write_bvh', 'write_file_atomic', 'write_file_text_atomic', 'write_gltf']
+__all__: list[str] = ['Analysis', 'ContactSettings', 'Conversion', 'Curve2D', 'Curve3D', 'Cut', 'CutCamera', 'CutSettings', 'Defect', 'DefectSettings', 'Drawing', 'Extreme', 'ExtremeSettings', 'FastMotionResult', 'FastMotionSettings', 'InbetweenResult', 'InbetweenSettings', 'Interval', 'KeyposeCandidate', 'KeyposeSettings', 'MORISHIMA_MAX_FRAMES', 'Motion', 'PoseEditSettings', 'ROBERTS_MAX_FRAMES', 'RoleMap', 'Schedule', 'ScheduleDefect', 'Skeleton', 'Source', 'StageTime', 'TimingSettings', 'ViewAnalysis', 'ViewSettings', 'adjacent_ratio', 'analyse_views', 'apply_fast_motion', 'camera_defaults', 'character_height', 'choose_inbetweens', 'contact_spans', 'convert', 'count_inbetweens', 'detect_defects', 'detect_roles', 'detect_tpose_frame', 'downsample_frames', 'dtw_distance', 'edit_drawings', 'face_directions', 'face_directions_from_bone', 'fastest_frame', 'fit_camera', 'foot_contacts', 'format_bvh', 'format_gltf', 'gaussian_lowpass', 'imaginary_line', 'interval_speed', 'joint_displacements', 'joint_entropy', 'joint_weighting', 'joint_weights', 'key_out_frames', 'limb_extremes', 'limb_names', 'measure_inbetweens', 'morishima_inbetweens', 'morishima_objective', 'morishima_pose_distance', 'name_tokens', 'normalize_schedule', 'normalize_settings', 'optimal_view', 'parse_bvh', 'partition_even', 'partition_tsume', 'peak_prominences', 'plan_cuts', 'plan_interval_twist', 'project', 'read_bvh', 'read_gltf', 'read_schedule', 'rebuild_error', 'rebuild_trajectories', 'roberts_error_table', 'roberts_inbetweens', 'roberts_keyframes', 'roberts_segment_error', 'roberts_selection_error', 'role_names', 'root_apexes', 'schedule_id', 'segment_distances', 'select_keyposes', 'select_keyposes_from_speed', 'setting_infos', 'single_camera_plan', 'spacing_conditions', 'speed_distribution', 'torso_twist', 'two_bone_ik', 'validate_camera', 'view_score', 'write_bvh', 'write_file_atomic', 'write_file_text_atomic', 'write_gltf']
 class KeyposeSettings:
     """
     Settings of key pose selection (keyposes.*, paper §4.1); times in seconds.
@@ -1276,6 +1276,316 @@ class ViewAnalysis:
     @property
     def triangle_joints(self) -> numpy.ndarray[tuple[int, typing.Literal[3]], numpy.dtype[numpy.int32]]:
         ...
+class Drawing:
+    """
+    One drawing on the output timeline: shown on out_frame .. out_end - 1.
+    """
+    def __eq__(self, other: typing.Any) -> bool:
+        """
+        Equal when every field is.
+        """
+    def __hash__(self) -> int:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def cut(self) -> int:
+        """
+        its cut
+        """
+    @property
+    def hold(self) -> int:
+        """
+        output frames it is shown
+        """
+    @property
+    def interval(self) -> int:
+        """
+        its key interval (a key: the interval it starts)
+        """
+    @property
+    def out_end(self) -> int:
+        """
+        one past the last output frame showing it
+        """
+    @property
+    def out_frame(self) -> int:
+        """
+        first output frame showing it
+        """
+    @property
+    def role(self) -> str:
+        """
+        "key", "inbetween" or "obake"
+        """
+    @property
+    def source_frame(self) -> int:
+        """
+        the source pose, working-rate frame
+        """
+class Interval:
+    """
+    One key interval [start, end] (source frames of two keys).
+    """
+    def __eq__(self, other: typing.Any) -> bool:
+        """
+        Equal when every field is.
+        """
+    def __hash__(self) -> int:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def count_capped(self) -> bool:
+        """
+        the automatic count was stopped by the koma slots
+        """
+    @property
+    def curve(self) -> str:
+        ...
+    @property
+    def end(self) -> int:
+        ...
+    @property
+    def fast(self) -> bool:
+        ...
+    @property
+    def hold(self) -> str:
+        ...
+    @property
+    def inbetweens(self) -> tuple[int, ...]:
+        """
+        source frames, increasing, inside (start, end)
+        """
+    @property
+    def koma(self) -> int:
+        ...
+    @property
+    def obake(self) -> tuple[int, ...]:
+        """
+        source frames of the ghost drawings, inside the omitted span
+        """
+    @property
+    def omitted(self) -> tuple[int, int] | None:
+        """
+        the omitted span (first, last) of a fast interval, or None
+        """
+    @property
+    def relaxation(self) -> str:
+        """
+        why fewer were placed: "none", "fewer", "budget" or "free_allocation"
+        """
+    @property
+    def requested(self) -> int:
+        """
+        in-betweens asked for (fixed, or the automatic count's)
+        """
+    @property
+    def spacing(self) -> str:
+        """
+        "tsume" | "even" (or a baseline's name)
+        """
+    @property
+    def start(self) -> int:
+        ...
+class CutCamera:
+    """
+    A cut's camera (world units, Y up), as the schedule file holds it.
+    """
+    def __eq__(self, other: typing.Any) -> bool:
+        """
+        Equal when every field is.
+        """
+    def __hash__(self) -> int:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def to_dict(self) -> dict[str, typing.Any]:
+        """
+        As the schedule file's "camera" (lists of floats): what monaca.view.project takes.
+        """
+    @property
+    def fov_deg(self) -> float:
+        ...
+    @property
+    def ortho_scale(self) -> float:
+        ...
+    @property
+    def orthographic(self) -> bool:
+        ...
+    @property
+    def position(self) -> tuple[float, float, float]:
+        ...
+    @property
+    def target(self) -> tuple[float, float, float]:
+        ...
+    @property
+    def up(self) -> tuple[float, float, float]:
+        ...
+class Cut:
+    """
+    A cut on the output frames [out_start, out_end) and its camera.
+    """
+    def __eq__(self, other: typing.Any) -> bool:
+        """
+        Equal when every field is.
+        """
+    def __hash__(self) -> int:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def camera(self) -> CutCamera:
+        ...
+    @property
+    def out_end(self) -> int:
+        ...
+    @property
+    def out_start(self) -> int:
+        ...
+class Source:
+    """
+    The source the schedule was made from.
+    """
+    def __eq__(self, other: typing.Any) -> bool:
+        """
+        Equal when every field is.
+        """
+    def __hash__(self) -> int:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def file_fps(self) -> float:
+        ...
+    @property
+    def file_frames(self) -> int:
+        ...
+    @property
+    def first_frame(self) -> int:
+        """
+        1 when a synthetic T-pose frame 0 was excluded
+        """
+    @property
+    def fps(self) -> float:
+        """
+        the working rate every source frame counts at
+        """
+    @property
+    def height(self) -> float:
+        """
+        the character height H
+        """
+    @property
+    def num_frames(self) -> int:
+        """
+        at the working rate
+        """
+    @property
+    def path(self) -> str:
+        ...
+class ScheduleDefect:
+    """
+    A capture defect the conversion found (spec §6 defects): kind "spike", "seam", "tpose" or "frozen"; frames (first, last) at the working rate; action "repaired", "split", "excluded" or "held".
+    """
+    def __eq__(self, other: typing.Any) -> bool:
+        """
+        Equal when every field is.
+        """
+    def __hash__(self) -> int:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def action(self) -> str:
+        ...
+    @property
+    def frames(self) -> tuple[int, int]:
+        ...
+    @property
+    def kind(self) -> str:
+        ...
+class Schedule:
+    """
+    Which source pose is drawn at which output frame, for how long (spec §6): the schedule file field for field. Frames in keyposes and intervals count at source.fps (the working rate), out_frame at fps_out.
+    """
+    __hash__: typing.ClassVar[None] = None
+    @staticmethod
+    def from_json(text: str, source_name: str = '<string>') -> Schedule:
+        """
+        Parses and validates schedule JSON (ParseError naming the field and line).
+        """
+    def __eq__(self, other: typing.Any) -> bool:
+        """
+        Equal when the files' texts are.
+        """
+    def __getstate__(self) -> str:
+        ...
+    def __setstate__(self, arg0: str) -> None:
+        ...
+    def drawing_at(self, out_frame: int) -> Drawing:
+        """
+        The drawing shown at an output frame (IndexError outside the output).
+        """
+    def source_frames(self) -> list[int]:
+        """
+        The source frame shown at every output frame.
+        """
+    def to_dict(self) -> dict[str, typing.Any]:
+        """
+        The schedule file's JSON as plain Python values.
+        """
+    def to_json(self) -> str:
+        """
+        The schedule file's text, in the core's canonical layout (validated).
+        """
+    @property
+    def cuts(self) -> tuple[Cut, ...]:
+        ...
+    @property
+    def defects(self) -> tuple[ScheduleDefect, ...]:
+        ...
+    @property
+    def drawings(self) -> tuple[Drawing, ...]:
+        ...
+    @property
+    def fps_out(self) -> float:
+        ...
+    @property
+    def intervals(self) -> tuple[Interval, ...]:
+        ...
+    @property
+    def keyposes(self) -> tuple[int, ...]:
+        ...
+    @property
+    def keyposes_kind(self) -> tuple[str, ...]:
+        """
+        per key pose: "valley", "extreme", "fixed" or "contact" (empty in older files)
+        """
+    @property
+    def method(self) -> str:
+        ...
+    @property
+    def notices(self) -> tuple[str, ...]:
+        ...
+    @property
+    def num_out_frames(self) -> int:
+        """
+        output length in frames: the end of the last drawing
+        """
+    @property
+    def settings(self) -> dict[str, typing.Any]:
+        """
+        every setting the conversion used (a dict: edits are written by to_json)
+        """
+    @property
+    def source(self) -> Source:
+        ...
+    @property
+    def takes(self) -> tuple[tuple[int, int], ...]:
+        """
+        the takes the clip was converted as, (first, last)
+        """
 class StageTime:
     """
     One stage of a conversion and the wall time it took.
@@ -1479,9 +1789,9 @@ class Conversion:
         The stages' results so far (later fields empty): refers into this conversion.
         """
     @property
-    def schedule_json(self) -> str:
+    def schedule(self) -> typing.Any:
         """
-        The schedule as far as the stages run so far fill it (its canonical text).
+        The schedule as far as the stages run so far fill it (a copy).
         """
     @property
     def settings_json(self) -> str:
@@ -1601,8 +1911,10 @@ def read_bvh(path: str, convention: str = 'auto') -> Motion:
     ...
 def read_gltf(path: str, fps: typing.SupportsFloat | typing.SupportsIndex = 0.0, skin: typing.SupportsInt | typing.SupportsIndex = 0, animation: typing.SupportsInt | typing.SupportsIndex = 0) -> Motion:
     ...
-def read_schedule_text(path: str) -> str:
-    ...
+def read_schedule(path: str) -> Schedule:
+    """
+    Reads and validates a schedule file.
+    """
 def rebuild_error(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"], frames: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], curve: str, dtw_window: typing.SupportsInt | typing.SupportsIndex = 0) -> float:
     ...
 def rebuild_trajectories(interval: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "(frames, joints, 2)"], frames: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], curve: str) -> numpy.ndarray[tuple[int, int, typing.Literal[2]], numpy.dtype[numpy.float64]]:

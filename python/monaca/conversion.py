@@ -32,7 +32,7 @@ def _settings(settings: Union[Settings, Mapping[str, Any], None]) -> Settings:
 
 def _result(out: Mapping[str, Any]) -> ConversionResult:
     return ConversionResult(
-        schedule=Schedule._from_canonical(out["schedule"]),  # the core's own canonical text
+        schedule=out["schedule"],
         motion=out["motion"],
         drawings=out["drawings"],
         working=out["working"],
@@ -181,7 +181,7 @@ class Conversion:
     @property
     def schedule(self) -> Schedule:
         """The schedule as far as the stages run so far fill it; complete after ``output``."""
-        return Schedule._from_canonical(self._core.schedule_json)
+        return self._core.schedule  # type: ignore[no-any-return]
 
     def result(self) -> ConversionResult:
         """The whole result, as :func:`monaca.convert` returns it (a copy: the conversion

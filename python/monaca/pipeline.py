@@ -189,7 +189,7 @@ def convert(motion: Motion, settings: Optional[Settings] = None, *, source_path:
     s = (settings or Settings()).copy(**overrides)
     out = _core.convert(motion, s.to_json(), str(source_path), int(threads))
     return ConversionResult(
-        schedule=Schedule._from_canonical(out["schedule"]),  # the core's own canonical text
+        schedule=out["schedule"],
         motion=out["motion"],
         drawings=out["drawings"],
         working=out["working"],

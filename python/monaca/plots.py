@@ -33,7 +33,7 @@ the paths from the hips to the head, wrists and ankles (plus one toe joint per f
 from __future__ import annotations
 
 import os
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from types import ModuleType
 from typing import TYPE_CHECKING, Any, Dict, Iterable, List, Mapping, Optional, Sequence, Set, Tuple, Union, cast
 
@@ -176,8 +176,9 @@ def floor_height(motion: Motion) -> float:
 def camera_dict(camera: Union[CutCamera, Mapping[str, Any]]) -> Dict[str, Any]:
     """A schedule's :class:`~monaca.schedule.CutCamera` (or a mapping) as the dict that
     :func:`monaca.view.project` takes."""
-    d = asdict(camera) if not isinstance(camera, Mapping) else dict(camera)
-    return {k: (list(v) if isinstance(v, tuple) else v) for k, v in d.items()}
+    if not isinstance(camera, Mapping):
+        return camera.to_dict()
+    return {k: (list(v) if isinstance(v, tuple) else v) for k, v in camera.items()}
 
 
 def view_half_extent(camera: Union[CutCamera, Mapping[str, Any]], height: float) -> float:

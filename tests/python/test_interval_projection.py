@@ -43,14 +43,14 @@ def test_interval_seen_through_its_own_camera(mocap_clip: Path) -> None:
     boundaries = 0
     for i, iv in enumerate(r.schedule.intervals):
         cam = r.schedule.cuts[cuts[i]].camera
-        expected = V.project(world[iv.start : iv.end + 1], cam.__dict__, H)
+        expected = V.project(world[iv.start : iv.end + 1], cam.to_dict(), H)
         got = r.interval_projection(i)
         where = f"{mocap_clip.name} interval {i}"
         np.testing.assert_allclose(got, expected, rtol=0, atol=1e-12, err_msg=where)
         if i + 1 < len(cuts) and cuts[i + 1] != cuts[i]:
             boundaries += 1
             # `projected` keeps the next interval's view of the shared key.
-            nxt = V.project(world[iv.end : iv.end + 1], r.schedule.cuts[cuts[i + 1]].camera.__dict__, H)[0]
+            nxt = V.project(world[iv.end : iv.end + 1], r.schedule.cuts[cuts[i + 1]].camera.to_dict(), H)[0]
             np.testing.assert_allclose(r.analysis.projected[iv.end], nxt, rtol=0, atol=1e-12, err_msg=where)
         ib = r.analysis.inbetweens[i]
         if iv.inbetweens and not iv.fast and iv.end - iv.start >= 2:

@@ -64,3 +64,32 @@ def test_takes_defects_and_key_kinds_round_trip(tmp_path: Path) -> None:
     d["defects"][0]["action"] = "ignored"
     with pytest.raises(monaca.ParseError, match=r"defects\[0\]\.action"):
         _core.normalize_schedule(json.dumps(d), "<bad>")
+
+
+def test_the_schedule_is_the_cores_read_only_classes() -> None:
+    """Issue 19: the schedule and its parts are the core's classes (schedule.hpp, bound), not
+    a second definition: read-only, parts equal and hashable by their fields, sequences made
+    once per schedule, pickled as the file's text."""
+    import pickle
+
+    import pytest
+
+    s = monaca.convert(monaca.synthetic_clip(seconds=3.0)).schedule
+    assert type(s) is _core.Schedule and type(s.drawings[0]) is _core.Drawing
+    assert s.drawings is s.drawings and s.intervals is s.intervals and s.cuts is s.cuts
+    with pytest.raises(AttributeError):
+        s.fps_out = 12.0  # type: ignore[misc]
+    with pytest.raises(AttributeError):
+        s.drawings[0].hold = 9  # type: ignore[misc]
+    again = monaca.Schedule.from_json(s.to_json())
+    assert again == s and again is not s
+    assert again.drawings == s.drawings and {*again.drawings} == {*s.drawings}
+    assert again.intervals[0] == s.intervals[0] and hash(again.cuts[0]) == hash(s.cuts[0])
+    assert again.drawings[0] != again.drawings[1]
+    d = s.drawings[1]
+    assert s.drawing_at(d.out_frame) is d and s.drawing_at(d.out_end - 1) is d
+    assert s.num_out_frames == s.drawings[-1].out_end == len(s.source_frames())
+    with pytest.raises(IndexError, match="outside 0.."):
+        s.drawing_at(s.num_out_frames)
+    assert pickle.loads(pickle.dumps(s)) == s
+    assert s.cuts[0].camera.to_dict()["position"] == list(s.cuts[0].camera.position)
