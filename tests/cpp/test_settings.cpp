@@ -182,3 +182,67 @@ TEST_CASE("every row of the table: the stage's own validate() accepts exactly th
 #undef MONACA_CHOICE
     CHECK(rows == static_cast<int>(setting_infos().size()));
 }
+
+namespace {
+
+// The number of members of an aggregate: the most initializers it accepts. `AnyMember`
+// converts to any member type (a nested settings struct as a whole, not brace-elided).
+struct AnyMember {
+    template <class T>
+    operator T() const;
+};
+
+template <class T, std::size_t... I>
+constexpr auto accepts(std::index_sequence<I...>) -> decltype(T{(void(I), AnyMember{})...}, true) {
+    return true;
+}
+template <class T, std::size_t... I>
+constexpr bool accepts(...) {
+    return false;
+}
+
+template <class T, std::size_t N = 0>
+constexpr std::size_t member_count() {
+    if constexpr (N > 64) {
+        return 0;
+    } else if constexpr (accepts<T>(std::make_index_sequence<N + 1>{})) {
+        return member_count<T, N + 1>();
+    } else {
+        return N;
+    }
+}
+
+template <class Struct>
+int rows_of() {
+    int n = 0;
+#define MONACA_ROW(S) n += std::is_same_v<Struct, monaca::S> ? 1 : 0;
+#define MONACA_FLOAT(name, S, in_settings, in_struct, lo, hi, unit, section, help) MONACA_ROW(S)
+#define MONACA_INT MONACA_FLOAT
+#define MONACA_BOOL(name, S, in_settings, in_struct, section, help) MONACA_ROW(S)
+#define MONACA_CHOICE(name, S, in_settings, in_struct, values, section, help) MONACA_ROW(S)
+#include "../../cpp/src/settings.def"
+#undef MONACA_CHOICE
+#undef MONACA_BOOL
+#undef MONACA_INT
+#undef MONACA_FLOAT
+#undef MONACA_ROW
+    return n;
+}
+
+}  // namespace
+
+TEST_CASE("every member of a stage's settings struct has its row in settings.def (a setting is not forgotten)") {
+    // A member without a row would be in no table, JSON, option, Python class or Blender
+    // property; the struct's members and its rows are counted against each other.
+    CHECK(member_count<KeyposeSettings>() == rows_of<KeyposeSettings>() + 1);  // + the T-pose guard's struct
+    CHECK(member_count<TposeGuardSettings>() == rows_of<TposeGuardSettings>());
+    CHECK(member_count<ExtremeSettings>() == rows_of<ExtremeSettings>());
+    CHECK(member_count<DefectSettings>() == rows_of<DefectSettings>());
+    CHECK(member_count<ContactSettings>() == rows_of<ContactSettings>());
+    CHECK(member_count<ViewSettings>() == rows_of<ViewSettings>());
+    CHECK(member_count<CutSettings>() == rows_of<CutSettings>());
+    CHECK(member_count<InbetweenSettings>() == rows_of<InbetweenSettings>());
+    CHECK(member_count<FastMotionSettings>() == rows_of<FastMotionSettings>());
+    CHECK(member_count<TimingSettings>() == rows_of<TimingSettings>());
+    CHECK(member_count<PoseEditSettings>() == rows_of<PoseEditSettings>());
+}
