@@ -2,7 +2,7 @@
 
 :func:`monaca.convert` runs every stage at once. A host that lets the artist correct a step
 before the next (the paper's interface, §6 (B)–(E)) runs a prefix of the stages, reads
-:attr:`Conversion.analysis`, changes that stage's input (key poses, camera, contact spans)
+:attr:`Conversion.analysis`, changes that stage's input (key poses, a camera or a cut plan, contact spans)
 and resumes; each stage keeps its results while the settings it reads are unchanged, so only
 the changed stage and those after it run again. ``Conversion(m, s).run()`` gives exactly
 ``convert(m, s)``.
@@ -16,7 +16,7 @@ from typing import Any, List, Mapping, Optional, Sequence, Tuple, Union
 from . import _core
 from ._core import Analysis, Motion
 from .errors import SettingsError
-from .pipeline import ConversionResult, Settings
+from .pipeline import ConversionResult, Settings, _result
 from .schedule import Schedule
 from .view import CutPlan, CutSettings, ViewSettings, _plan
 
@@ -28,16 +28,6 @@ def _settings(settings: Union[Settings, Mapping[str, Any], None]) -> Settings:
     if isinstance(settings, Settings):
         return settings
     return Settings(settings)
-
-
-def _result(out: Mapping[str, Any]) -> ConversionResult:
-    return ConversionResult(
-        schedule=out["schedule"],
-        motion=out["motion"],
-        drawings=out["drawings"],
-        working=out["working"],
-        analysis=out["analysis"],
-    )
 
 
 class Conversion:

@@ -187,14 +187,13 @@ def convert(motion: Motion, settings: Optional[Settings] = None, *, source_path:
         InputError: a motion that cannot be converted (e.g. a single frame).
     """
     s = (settings or Settings()).copy(**overrides)
-    out = _core.convert(motion, s.to_json(), str(source_path), int(threads))
-    return ConversionResult(
-        schedule=out["schedule"],
-        motion=out["motion"],
-        drawings=out["drawings"],
-        working=out["working"],
-        analysis=out["analysis"],
-    )
+    return _result(_core.convert(motion, s.to_json(), str(source_path), int(threads)))
+
+
+def _result(out: Mapping[str, Any]) -> ConversionResult:
+    """The ConversionResult of the dict the core's convert (and Conversion.result) returns."""
+    return ConversionResult(schedule=out["schedule"], motion=out["motion"], drawings=out["drawings"],
+                            working=out["working"], analysis=out["analysis"])
 
 
 __all__ = ["Settings", "ConversionResult", "convert", "interval_projection", "setting_infos", "ALIASES"]

@@ -65,10 +65,18 @@ def test_viewpoint_is_the_conversions_cut_plan(motion: monaca.Motion, whole: mon
     (cut,) = pipeline.viewpoint(monaca, motion, {"camera": camera}, {}, keys).cuts
     assert cut[:2] == (0, motion.num_frames - 1)
     np.testing.assert_allclose(cut[2]["position"], camera["position"])
-    # host face directions (a face bone) plan the cuts over the conversion's own analysis
-    face = np.tile([0.0, 0.0, 1.0], (motion.num_frames, 1))
-    with_face = pipeline.viewpoint(monaca, motion, {}, {}, keys, face_directions=face)
-    assert with_face.cuts and with_face.cuts[-1][1] == motion.num_frames - 1
+    # without key frames: the settings' own key poses (here the automatic ones)
+    assert pipeline.viewpoint(monaca, motion, {}, {}).cuts == step.cuts
+    assert step.height == pytest.approx(whole.schedule.source.height, rel=1e-12)
+    # a face bone (the settings' face joint and axis) gives the conversion's cuts with it:
+    # the hips' +X, a quarter turn from the shoulder line's normal, turns the views
+    face = {"face": {"joint": "Hips", "axis": [1.0, 0.0, 0.0]}}
+    with_face = pipeline.viewpoint(monaca, motion, face, {})
+    expected = monaca.convert(motion, monaca.Settings(face)).schedule.cuts
+    assert len(with_face.cuts) == len(expected)
+    for (_f, _l, camera), cut in zip(with_face.cuts, expected):
+        np.testing.assert_allclose(camera["position"], cut.camera.position, rtol=1e-12)
+    assert [c[2]["position"] for c in with_face.cuts] != [c[2]["position"] for c in step.cuts]
 
 
 def test_the_cached_conversion_reruns_only_the_stages_whose_settings_changed(motion: monaca.Motion) -> None:

@@ -374,21 +374,6 @@ def user_camera(scene, cam, src: Optional[Source]) -> Dict[str, Any]:
     return out
 
 
-def face_directions(monaca, context, src: Source, sj) -> Optional[np.ndarray]:
-    """Per-frame face directions from the (D) face bone, at the working rate, or None."""
-    props = context.scene.monaca
-    if not props.face_bone:
-        return None
-    if props.face_bone not in src.rest.names:
-        raise mapping.MappingError(f"face bone {props.face_bone!r} is not a bone of {src.obj.name!r}")
-    from monaca import view  # noqa: PLC0415
-
-    j = src.rest.names.index(props.face_bone)
-    work = pipeline.working_motion(src.motion, sj)
-    axis = mapping.bone_axis_in_core(src.rest, j, props.face_axis)
-    return view.face_directions_from_bone(work.world_rotations(), j, axis)
-
-
 def source_key(src: Source) -> str:
     """Names the source motion and where it came from (not the settings): the cached
     conversion's stages are reused while it stays the same."""
@@ -754,12 +739,11 @@ class MONACA_OT_select_viewpoint(_MonacaOperator, bpy.types.Operator):
             sj = settings_json(context, src)
             progress.step(1)
             wfps = pipeline.working_fps(sj)
-            keys = st.get_path(sj, "keyposes.frames") or pipeline.keyposes(monaca, src.motion, sj).frames
-            face = face_directions(monaca, context, src, sj)
-            step = pipeline.viewpoint(monaca, src.motion, sj, role_overrides(context, src),
-                                      keys, face_directions=face)
+            # The key poses of (C) as the settings hold them, else the automatic ones; the face
+            # bone of (D) is a setting too.
+            step = pipeline.viewpoint(monaca, src.motion, sj, role_overrides(context, src))
             progress.step(2)
-            H = float(monaca.character_height(src.motion.world_positions()))
+            H = step.height
             if props.camera_mode == "AUTO":
                 cuts = [(float(src.working_to_scene([a], wfps)[0]), cam) for a, _b, cam in step.cuts]
                 cam, n = io_blender.write_camera(scene, cuts, H)

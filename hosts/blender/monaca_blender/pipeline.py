@@ -17,7 +17,7 @@ import inspect
 import os
 import sys
 from dataclasses import dataclass, field
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 from . import settings_table as st
 
@@ -99,13 +99,6 @@ def conversion(monaca, motion, settings_json: Mapping[str, Any],
     return monaca.Conversion(motion, to_core_settings(monaca, sj))
 
 
-def working_motion(motion, settings_json: Mapping[str, Any]):
-    fps = working_fps(settings_json)
-    if abs(float(motion.fps) - fps) < 1e-9:
-        return motion
-    return motion.resample(fps)
-
-
 # ---------------------------------------------------------------------------------------
 # Steps
 # ---------------------------------------------------------------------------------------
@@ -178,36 +171,26 @@ class ViewStep:
     cuts: List[Tuple[int, int, Dict[str, Any]]]   # (first, last working frame, camera dict)
     triangles: List[Tuple[int, int, int]]         # per working frame: joint indices
     fps: float
+    height: float                                 # H of the working motion
 
 
 def viewpoint(monaca, motion, settings_json: Mapping[str, Any], role_overrides: Mapping[str, str],
-              keyframes: Sequence[int], *, face_directions=None) -> ViewStep:
-    """§3.2–3.3: cameras and cuts for the key intervals ``keyframes`` (or the user's camera
-    as one cut), and the per-frame pose triangles (paper §6 (D): shown as a mesh). The
-    conversion runs to its "cuts" stage only.
-
-    Face directions from the host (a face bone) are no input of the conversion, so with
-    them the cuts are planned by ``monaca.view.plan_cuts`` over the conversion's own
-    positions, speed, key poses and H."""
+              keyframes: Optional[Sequence[int]] = None) -> ViewStep:
+    """§3.2–3.3: cameras and cuts for the key intervals (the settings' key poses, or
+    ``keyframes`` when given), the user's camera or cut plan as given, the face direction
+    from the settings' face bone (paper §6 (D)); and the per-frame pose triangles (shown as a
+    mesh). The conversion runs to its "cuts" stage only."""
     from monaca import view  # noqa: PLC0415
 
     sj = copy.deepcopy(dict(settings_json))
-    sj["keyposes"] = {**dict(sj.get("keyposes", {}) or {}), "frames": [int(f) for f in keyframes]}
+    if keyframes is not None:
+        sj["keyposes"] = {**dict(sj.get("keyposes", {}) or {}), "frames": [int(f) for f in keyframes]}
     c = conversion(monaca, motion, sj, role_overrides)
-    if face_directions is None:
-        c.run_until("cuts")
-        plan = c.cut_plan
-    else:
-        c.run_until("keyposes")
-        a, s = c.analysis, c.settings.to_dict()
-        cuts = view.CutSettings(**{k: s["cuts"][k] for k in view.CutSettings.field_names()})  # not a host plan
-        plan = view.plan_cuts(a.world, a.roles, a.speed, [int(k) for k in a.keyposes], float(c.schedule.source.fps),
-                              float(a.height), cuts=cuts, view=view.ViewSettings(**s["view"]),
-                              face_directions=face_directions, camera=s["camera"])
+    c.run_until("cuts")
     a = c.analysis
-    tris = [tuple(int(v) for v in t) for t in view.analyse_views(a.world, a.roles, face_directions).triangle_joints]
-    return ViewStep([(int(cut.frames[0]), int(cut.frames[1]), cut.camera.to_dict()) for cut in plan.cuts],
-                    tris, float(c.schedule.source.fps))
+    tris = [tuple(int(v) for v in t) for t in view.analyse_views(a.world, a.roles).triangle_joints]
+    return ViewStep([(int(cut.frames[0]), int(cut.frames[1]), cut.camera.to_dict()) for cut in c.cut_plan.cuts],
+                    tris, float(c.schedule.source.fps), float(a.height))
 
 
 def convert_cached(monaca, cache: Dict[str, Tuple[str, Any]], slot: str, source_key: str, motion,
@@ -261,5 +244,5 @@ def convert(monaca, motion, settings_json: Mapping[str, Any], source_path: str =
 
 
 __all__ = ["MonacaMissing", "PackageStatus", "import_monaca", "working_fps",
-           "to_core_settings", "conversion", "working_motion", "roles", "keyposes", "KeyposeStep",
+           "to_core_settings", "conversion", "roles", "keyposes", "KeyposeStep",
            "contacts", "ContactStep", "viewpoint", "ViewStep", "convert_cached", "convert"]
