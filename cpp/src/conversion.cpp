@@ -486,7 +486,9 @@ void run_cuts(State& s) {
         for (const HostCut& c : settings.cut_plan) host_cameras.push_back(c.camera);
         host_camera_of_interval.assign(static_cast<std::size_t>(K), 0);
         for (std::size_t c = 0; c < starts.size(); ++c)
-            std::fill(host_camera_of_interval.begin() + starts[c], host_camera_of_interval.end(), static_cast<int>(c));
+            std::fill(host_camera_of_interval.begin() + starts[c],
+                      c + 1 < starts.size() ? host_camera_of_interval.begin() + starts[c + 1] : host_camera_of_interval.end(),
+                      static_cast<int>(c));
     }
     {
         const bool whole = takes.size() == 1 && last == F - 1;

@@ -28,8 +28,9 @@ Cuts
     shorter than τ merged with their shorter neighbour, until both rules hold.
 
 All computation is in the C++ core (``cpp/src/view.cpp``, ``cuts.cpp``); this module
-converts arguments and results. The settings dataclasses take their defaults from the C++
-structs, so the two cannot drift apart. Directions are ``(3,)`` arrays, Y up.
+converts arguments and results. The settings classes are the core's (fields from the
+settings table); :class:`Camera` takes its defaults from the C++ struct. Directions are
+``(3,)`` arrays, Y up.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 // The conversion as stage jobs over one typed context (issue 19): what convert() runs, in
 // the same order, but a host can stop after a stage, give a stage its own input (the
-// user's key poses, a camera, contact spans: the paper's interface §6 (B)–(E) lets the
-// artist correct each step before the next) and resume. convert() is exactly
+// user's key poses, a camera or a cut plan, contact spans: the paper's interface §6 (B)–(E)
+// lets the artist correct each step before the next) and resume. convert() is exactly
 // `Conversion c(motion, settings); c.run();`, so both give the same schedule and motions
 // to the bit.
 //
