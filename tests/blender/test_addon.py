@@ -576,10 +576,14 @@ def test_camera_markers_are_the_cut_plan(addon, bpy_module, synthetic_bvh):
     m2 = scene.timeline_markers.new("Close", frame=k3 + 2)
     m2.camera = close
     scene.timeline_markers.new("a note", frame=k3 + 5)  # no camera: not a cut
+    late = scene.timeline_markers.new("Late", frame=start + 100000)  # after the source: left out, said
+    late.camera = close
     user_markers = sorted((m.name, m.frame, m.camera.name if m.camera else "") for m in scene.timeline_markers
                           if m.name in ("Wide", "Close", "a note"))
     scene.monaca.camera_mode = "MARKERS"
     assert run(bpy, "convert") == {"FINISHED"}
+    assert "camera marker 'Late' is at or after the source's end: left out" in scene.monaca.last_summary
+    scene.timeline_markers.remove(late)
     sched = last_result(addon, bpy).schedule
     assert list(sched.keyposes) == keys
     assert len(sched.cuts) == 2

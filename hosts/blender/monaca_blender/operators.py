@@ -765,23 +765,6 @@ class MONACA_OT_select_viewpoint(_MonacaOperator, bpy.types.Operator):
 # ---------------------------------------------------------------------------------------
 
 
-def compute(context, monaca, src: Source, *, automatic_keys: bool = False):
-    """The conversion for the current settings (cached per scene while nothing changed)."""
-    sj = settings_json(context, src, automatic_keys=automatic_keys)
-    key = result_key(src, sj)
-    hit = _RESULTS.get(context.scene.name)
-    if hit is not None and hit[0] == key:
-        return hit[1], sj
-    result = convert_result(monaca, context.scene.name, src, sj)
-    _RESULTS[context.scene.name] = (key, result)
-    props = context.scene.monaca
-    try:
-        props.schedule_json = result.schedule.to_json()
-    except Exception:
-        props.schedule_json = ""
-    return result, sj
-
-
 def remember(context, src: Source, result) -> None:
     """Caches ``result`` under the key of the current settings (call again after the
     settings were set from the result itself, e.g. its key poses stored in (C): converting
@@ -976,11 +959,11 @@ class ConversionTask:
             finally:
                 ev = reader.finish()
         src = finish_source(context, monaca, obj, action, fps, origin, notes, evaluated=ev)
-        self.notes += src.notes
         self.fraction = 0.5
         yield self.fraction
         self.label = "converting"
         sj = settings_json(context, src, automatic_keys=self.automatic_keys)
+        self.notes += src.notes  # the source's, and those of reading the settings (camera markers)
         key = result_key(src, sj)
         hit = _RESULTS.get(context.scene.name)
         if hit is not None and hit[0] == key:
