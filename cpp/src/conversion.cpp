@@ -1006,7 +1006,9 @@ void Conversion::set_keyposes(const std::vector<int>& frames) {
 
 void Conversion::set_camera(const std::optional<Camera>& camera) {
     State& s = checked(state_);
-    if (camera) camera->validate();
+    Settings next = s.settings;
+    next.camera = camera;
+    next.validate();  // the camera, and not beside a cut plan
     s.settings.camera = camera;
 }
 

@@ -312,6 +312,9 @@ TEST_CASE("stage jobs: bad changes throw SettingsError naming the setting and ch
     c.set_camera(good);
     throws_naming([&] { c.set_cut_plan({HostCut{0, good}}); }, "cuts.plan");
     c.set_camera(std::nullopt);
+    c.set_cut_plan({HostCut{0, good}});
+    throws_naming([&] { c.set_camera(good); }, "cuts.plan");  // either order
+    c.set_cut_plan({});
     throws_naming([&] { c.set_threads(kMaxThreads + 1); }, "threads");
     throws_naming([&] { c.run_until("in-betweens"); }, "stage");
     throws_naming([&] { (void)c.take_result(); }, "stage");
