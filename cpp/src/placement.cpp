@@ -82,7 +82,18 @@ void sort_offsets(const float* value, std::uint16_t* offsets, int n, std::vector
         std::memcpy(&bits, &value[o], sizeof bits);
         keys[static_cast<std::size_t>(o)] = (static_cast<std::uint64_t>(bits) << 16) | static_cast<std::uint64_t>(o);
     }
-    std::sort(keys.begin(), keys.end());
+    // D̃ of the segments from (or into) one frame mostly grows with their length, so the keys
+    // come nearly sorted: insertion, unless it moves more than a few keys per key.
+    std::size_t moves = 0;
+    const std::size_t budget = 4 * keys.size();
+    for (std::size_t a = 1; a < keys.size() && moves <= budget; ++a) {
+        const std::uint64_t key = keys[a];
+        std::size_t b = a;
+        for (; b > 0 && keys[b - 1] > key; --b) keys[b] = keys[b - 1];
+        keys[b] = key;
+        moves += a - b;
+    }
+    if (moves > budget) std::sort(keys.begin(), keys.end());
     for (int o = 0; o < n; ++o) offsets[o] = static_cast<std::uint16_t>(keys[static_cast<std::size_t>(o)] & 0xffffu);
 }
 
@@ -133,6 +144,12 @@ PlacementSolver::PlacementSolver(const Positions2D& p, const std::vector<double>
         }
         c2_[static_cast<std::size_t>(f)] = sq;
         s2_[static_cast<std::size_t>(f) + 1] = s2_[static_cast<std::size_t>(f)] + sq;
+    }
+    xf_.resize(x_.size());
+    yf_.resize(y_.size());
+    for (std::size_t at = 0; at < x_.size(); ++at) {
+        xf_[at] = static_cast<float>(x_[at] - x_[at % L]);
+        yf_[at] = static_cast<float>(y_[at] - y_[at % L]);
     }
     wx_.resize(x_.size());
     wy_.resize(y_.size());
@@ -213,37 +230,38 @@ double PlacementSolver::surrogate(int fi, int fj) const {
     const std::size_t L = static_cast<std::size_t>(lanes_);
     double sum = 0.0;
     if (model_ == Model::Chord) {
-        // The hot loop of the tables: contiguous lanes, two partial sums (even and odd lanes)
-        // as in objective().
-        const double* xi = &x_[static_cast<std::size_t>(fi) * L];
-        const double* xj = &x_[static_cast<std::size_t>(fj) * L];
-        const double* yi = &y_[static_cast<std::size_t>(fi) * L];
-        const double* yj = &y_[static_cast<std::size_t>(fj) * L];
-        double s0 = 0.0, s1 = 0.0;
+        // The hot loop of the tables, in single precision (the tables hold D̃ as floats; the
+        // coordinates are relative to the interval's first frame, so a chord of one frame step
+        // keeps about five digits): contiguous lanes, four partial sums (lanes q mod 4), one
+        // SSE register; the scalar fallback adds in the same order, to the same bits.
+        const float* xi = &xf_[static_cast<std::size_t>(fi) * L];
+        const float* xj = &xf_[static_cast<std::size_t>(fj) * L];
+        const float* yi = &yf_[static_cast<std::size_t>(fi) * L];
+        const float* yj = &yf_[static_cast<std::size_t>(fj) * L];
+        const float* w = normf_.data();
+        float part[4] = {0.0f, 0.0f, 0.0f, 0.0f};
         std::size_t q = 0;
 #if (defined(__SSE2__) || defined(_M_X64)) && !defined(MONACA_NO_SIMD)
-        __m128d s2 = _mm_setzero_pd();
-        for (; q + 1 < L; q += 2) {
-            const __m128d dx = _mm_sub_pd(_mm_loadu_pd(xj + q), _mm_loadu_pd(xi + q));
-            const __m128d dy = _mm_sub_pd(_mm_loadu_pd(yj + q), _mm_loadu_pd(yi + q));
-            const __m128d chord = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy)));
-            s2 = _mm_add_pd(s2, _mm_mul_pd(_mm_loadu_pd(&norm_[q]), chord));
+        __m128 acc = _mm_setzero_ps();
+        for (; q + 3 < L; q += 4) {
+            const __m128 dx = _mm_sub_ps(_mm_loadu_ps(xj + q), _mm_loadu_ps(xi + q));
+            const __m128 dy = _mm_sub_ps(_mm_loadu_ps(yj + q), _mm_loadu_ps(yi + q));
+            const __m128 chord = _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)));
+            acc = _mm_add_ps(acc, _mm_mul_ps(_mm_loadu_ps(w + q), chord));
         }
-        s0 = _mm_cvtsd_f64(s2);
-        s1 = _mm_cvtsd_f64(_mm_unpackhi_pd(s2, s2));
+        _mm_storeu_ps(part, acc);
 #else
-        for (; q + 1 < L; q += 2) {
-            const double dx0 = xj[q] - xi[q], dy0 = yj[q] - yi[q];
-            const double dx1 = xj[q + 1] - xi[q + 1], dy1 = yj[q + 1] - yi[q + 1];
-            s0 += norm_[q] * std::sqrt(dx0 * dx0 + dy0 * dy0);
-            s1 += norm_[q + 1] * std::sqrt(dx1 * dx1 + dy1 * dy1);
-        }
+        for (; q + 3 < L; q += 4)
+            for (std::size_t u = 0; u < 4; ++u) {
+                const float dx = xj[q + u] - xi[q + u], dy = yj[q + u] - yi[q + u];
+                part[u] += w[q + u] * std::sqrt(dx * dx + dy * dy);
+            }
 #endif
-        if (q < L) {
-            const double dx = xj[q] - xi[q], dy = yj[q] - yi[q];
-            s0 += norm_[q] * std::sqrt(dx * dx + dy * dy);
+        for (; q < L; ++q) {
+            const float dx = xj[q] - xi[q], dy = yj[q] - yi[q];
+            part[0] += w[q] * std::sqrt(dx * dx + dy * dy);
         }
-        return s0 + s1;
+        return static_cast<double>((part[0] + part[1]) + (part[2] + part[3]));
     }
     // The curve models: every lane's length first (two lanes at a time where SSE2 is), then
     // the same sum in lane order as a lane at a time would add it.
@@ -357,6 +375,7 @@ void PlacementSolver::calibrate(const std::vector<int>& frames, bool curve_model
     }
     // The model's total per lane over the placement.
     norm_.assign(L, 0.0);
+    normf_.assign(L, 0.0f);
     std::vector<double> total(L, 0.0);
     for (std::size_t q = 0; q < L; ++q)
         for (int seg = 0; seg < m; ++seg) total[q] += lane_length(frames[seg], frames[seg + 1], q);
@@ -364,7 +383,10 @@ void PlacementSolver::calibrate(const std::vector<int>& frames, bool curve_model
     for (std::size_t q = 0; q < L; ++q)
         if (weight_[q] > 0.0 && total[q] > 1e-12) weight_sum += weight_[q];
     for (std::size_t q = 0; q < L; ++q)
-        if (weight_[q] > 0.0 && total[q] > 1e-12 && weight_sum > 0.0) norm_[q] = weight_[q] / (total[q] * weight_sum);
+        if (weight_[q] > 0.0 && total[q] > 1e-12 && weight_sum > 0.0) {
+            norm_[q] = weight_[q] / (total[q] * weight_sum);
+            normf_[q] = static_cast<float>(norm_[q]);
+        }
     ++calibration_;
 }
 
@@ -662,30 +684,69 @@ void PlacementSolver::extend(int layers) {
         std::unique_ptr<std::uint16_t[]>& back_layer = back_[static_cast<std::size_t>(m) + 1];
         back_layer.reset(new std::uint16_t[static_cast<std::size_t>(phases_) * MB]);
         std::uint16_t* back = back_layer.get();
-        // One transition from the candidates of (phase `from`, end j): window [x·lo, x·hi] on
-        // D̃(i, j) for x = D̃(j, k); `allowed(k, x)` filters the successors.
+        // One transition from the reachable candidates of (phase `from`, end j), in increasing
+        // D̃: window [x·lo, x·hi] on D̃(i, j) for x = D̃(j, k); `allowed(k, x)` filters the
+        // successors. Both ends of the window only move forward, so its minimum is a sliding-
+        // window minimum, kept without a deque's unpredictable pops: the window is split at a
+        // pivot into the part before it, whose suffix minima are computed when the window's
+        // start passes the previous pivot (each candidate is in one such part), and the part
+        // from the pivot on, a running minimum. Ties go to the later candidate (larger D̃).
         auto transition = [&](int j, int from, int to, double lo_mul, double hi_mul, auto allowed) {
             const std::size_t n = cand_d_.size();
-            std::size_t add = 0, head = 0, tail = 0;
-            deque_.resize(n);
+            const float* cand_d = cand_d_.data();
+            const float* cand_f = cand_f_.data();
+            std::size_t lo_at = 0, hi_at = 0, pivot = 0, run_at = 0;
+            float run = kInf;
+            suffix_f_.resize(n);
+            suffix_at_.resize(n);
             // The pass's last layer is read only by its terminal: the one successor (j, N).
             const std::uint16_t into_end = static_cast<std::uint16_t>(M_ - 2 - j);
             const std::uint16_t* out = last ? &into_end : &t_.out[static_cast<std::size_t>(j) * B_];
             const int n_out = last ? (M_ - 2 - j < B_ ? 1 : 0) : std::min(B_, M_ - 1 - j);
-            for (int r = 0; r < n_out; ++r) {
+            const float* ds = &t_.ds[static_cast<std::size_t>(j) * B_];
+            // The successors whose window reaches the first candidate, found by bisection (x
+            // rises with r); the loop ends where the window starts past the last candidate.
+            int r = 0;
+            if (hi_mul != inf) {
+                int above = n_out;
+                while (r < above) {
+                    const int mid = (r + above) / 2;
+                    if (ds[out[mid]] * hi_mul + kSlack < cand_d[0]) r = mid + 1;
+                    else above = mid;
+                }
+            }
+            const float last_d = cand_d[n - 1];
+            for (; r < n_out; ++r) {
                 const int t = out[r], k = j + t + 1;
                 const std::size_t at = static_cast<std::size_t>(j) * B_ + t;
-                const double x = t_.ds[at];
-                if (!allowed(k, x)) continue;
+                const double x = ds[t];
                 const double lo = x * lo_mul - kSlack, hi = hi_mul == inf ? inf : x * hi_mul + kSlack;
-                for (; add < n && cand_d_[add] <= hi; ++add) {
-                    while (tail > head && cand_f_[static_cast<std::size_t>(deque_[tail - 1])] >= cand_f_[add]) --tail;
-                    deque_[tail++] = static_cast<int>(add);
+                if (lo > last_d) break;
+                if (!allowed(k, x)) continue;
+                for (; hi_at < n && cand_d[hi_at] <= hi; ++hi_at) {
+                    const bool take = cand_f[hi_at] <= run;
+                    run = take ? cand_f[hi_at] : run;
+                    run_at = take ? hi_at : run_at;
                 }
-                while (head < tail && cand_d_[static_cast<std::size_t>(deque_[head])] < lo) ++head;
-                if (head == tail) continue;
-                const std::size_t c = static_cast<std::size_t>(deque_[head]);
-                const float v = t_.obj[at] + cand_f_[c];
+                while (lo_at < hi_at && cand_d[lo_at] < lo) ++lo_at;
+                if (lo_at == hi_at) continue;
+                if (lo_at >= pivot) {
+                    // The part before the pivot is empty: the whole window becomes that part.
+                    pivot = hi_at;
+                    float best = kInf;
+                    std::size_t best_at = pivot;
+                    for (std::size_t c = pivot; c-- > lo_at;) {
+                        const bool take = cand_f[c] < best;
+                        best = take ? cand_f[c] : best;
+                        best_at = take ? c : best_at;
+                        suffix_f_[c] = best;
+                        suffix_at_[c] = static_cast<std::uint32_t>(best_at);
+                    }
+                    run = kInf;
+                }
+                const bool later = run <= suffix_f_[lo_at];
+                const std::size_t c = later ? run_at : suffix_at_[lo_at];
+                const float v = t_.obj[at] + (later ? run : suffix_f_[lo_at]);
                 float& slot = next_[static_cast<std::size_t>(to) * MB + at];
                 if (v < slot) {
                     slot = v;

@@ -123,6 +123,7 @@ private:
     int N_ = 0, lanes_ = 0;
     CurveType curve_;
     std::vector<double> x_, y_;          // (N + 1) × lanes
+    std::vector<float> xf_, yf_;         // the same less frame 0's, for the chord surrogate
     std::vector<double> weight_;         // Σ W_j of the lane's joints
     std::vector<double> multiplicity_;   // joints in the lane
     // Prefix sums of the objective: S1 per lane and coordinate, S2 and |C|² per frame; the
@@ -136,6 +137,7 @@ private:
     enum class Model { Chord, NaturalSpline, CatmullRom };
     Model model_ = Model::Chord;
     std::vector<double> norm_;
+    std::vector<float> normf_;
     std::vector<double> fx_, fy_;
     mutable std::vector<double> lane_len_;  // surrogate()'s per-lane lengths
     int calibration_ = 0;                // bumps when the calibration changes
@@ -171,8 +173,9 @@ private:
     };
     std::vector<Terminal> terminal_;
     // Work buffers of a transition.
-    std::vector<float> cand_d_, cand_f_;
-    std::vector<int> cand_o_, deque_;
+    std::vector<float> cand_d_, cand_f_, suffix_f_;
+    std::vector<int> cand_o_;
+    std::vector<std::uint32_t> suffix_at_;
 };
 
 class JointCurves;
