@@ -63,7 +63,7 @@ FastMotionResult apply_fast_motion(const Positions2D& c, int count, const FastMo
     rule.omission = fs.omission;
     rule.allocation = count;
     detail::PlacementSolver solver(c, W, is.curve);
-    detail::JointCurves curves(c, is.curve);
+    detail::JointCurves curves(c, is.curve, solver.identical());
     // No relaxation to fewer in-betweens: the count is the interval's; if the rule cannot place
     // it, the techniques give way (`applied`), not the count.
     detail::Solved s = detail::solve_count(solver, curves, W, rule, count, is.even_tolerance, false, false);

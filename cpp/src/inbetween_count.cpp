@@ -188,7 +188,7 @@ Choice choose(const Positions2D& interval, int max_count, const InbetweenSetting
     rule.fastest = kh;
     rule.max_ratio = settings.max_adjacent_ratio;
     PlacementSolver solver(interval, W, settings.curve);
-    JointCurves curves(interval, settings.curve);
+    JointCurves curves(interval, settings.curve, solver.identical());
     CountError err(interval, settings);
     bool use_pass = false;
 

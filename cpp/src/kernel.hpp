@@ -8,6 +8,7 @@
 
 #include "cubic.hpp"
 
+#include <utility>
 #include <vector>
 
 namespace monaca {
@@ -42,7 +43,10 @@ std::vector<int> first_identical_joint(const Positions2D& p);
 /// curves, paper §5.1). Holds its work space, so the count's many rebuilds allocate nothing.
 class JointCurves {
 public:
-    JointCurves(const Positions2D& interval, CurveType curve) : p_(interval), curve_(curve) {}
+    /// `identical`: first_identical_joint(interval) when the caller has it (empty: computed
+    /// when first needed).
+    JointCurves(const Positions2D& interval, CurveType curve, std::vector<int> identical = {})
+        : p_(interval), curve_(curve), first_(std::move(identical)) {}
 
     CurveType curve() const { return curve_; }
     int joints() const { return p_.num_joints; }

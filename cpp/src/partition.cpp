@@ -513,7 +513,7 @@ InbetweenResult partition(const Positions2D& interval, int count, const Inbetwee
     const int kh = checked_fastest(interval, fastest);
     if (is_still(interval, s.still_threshold)) return still_result(interval, count, s, kh);
     PlacementSolver solver(interval, W, s.curve);
-    JointCurves curves(interval, s.curve);
+    JointCurves curves(interval, s.curve, solver.identical());
     SpacingRule rule;
     rule.kind = spacing == Spacing::Even ? SpacingRule::Kind::Even : SpacingRule::Kind::Tsume;
     rule.fastest = kh;

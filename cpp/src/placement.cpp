@@ -105,7 +105,8 @@ PlacementSolver::PlacementSolver(const Positions2D& p, const std::vector<double>
     // Lanes: D is linear in W and the objective in the joint count, so joints whose whole
     // trajectory is the same to the bit (BVH zero-offset joints; CMU's 31 joints are 21
     // distinct) are one lane with their weights and multiplicity added.
-    const std::vector<int> first = first_identical_joint(p);
+    identical_ = first_identical_joint(p);
+    const std::vector<int>& first = identical_;
     std::vector<int> lane_of(static_cast<std::size_t>(J), -1), representative;
     for (int j = 0; j < J; ++j) {
         const int r = first[static_cast<std::size_t>(j)];

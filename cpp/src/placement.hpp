@@ -56,6 +56,8 @@ public:
     PlacementSolver(const Positions2D& interval, const std::vector<double>& weights, CurveType curve);
 
     int steps() const { return N_; }
+    /// first_identical_joint of the interval (kernel.hpp), for its JointCurves.
+    const std::vector<int>& identical() const { return identical_; }
     /// The frames where the weighted, per-joint normalized raw 2D path of the interval
     /// reaches s/(n + 1), s = 1..n (keys included): a start for even spacing.
     std::vector<int> path_quantiles(int n) const;
@@ -122,8 +124,9 @@ private:
     // such as BVH zero-offset joints, share one), frame-major.
     int N_ = 0, lanes_ = 0;
     CurveType curve_;
+    std::vector<int> identical_;
     std::vector<double> x_, y_;          // (N + 1) × lanes
-    std::vector<float> xf_, yf_;         // the same less frame 0's, for the chord surrogate
+    std::vector<float> xf_, yf_;         // the same less frame 0's, lanes padded to 4 (chord surrogate)
     std::vector<double> weight_;         // Σ W_j of the lane's joints
     std::vector<double> multiplicity_;   // joints in the lane
     // Prefix sums of the objective: S1 per lane and coordinate, S2 and |C|² per frame; the
