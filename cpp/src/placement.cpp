@@ -69,21 +69,43 @@ constexpr ModelPoint kCatmullRomPoints[kGaussPoints] = {catmull_rom_point(kGauss
                                                         catmull_rom_point(kGaussX[2]), catmull_rom_point(kGaussX[3])};
 constexpr ModelPoint kNaturalPoints[kGaussPoints] = {natural_point(kGaussX[0]), natural_point(kGaussX[1]),
                                                      natural_point(kGaussX[2]), natural_point(kGaussX[3])};
+// The same in single precision for the tables (PlacementSolver::surrogate), with the weight.
+struct ModelPointF {
+    float c, a, b, w;
+};
+constexpr ModelPointF single(const ModelPoint& p, double w) {
+    return {static_cast<float>(p.c), static_cast<float>(p.a), static_cast<float>(p.b), static_cast<float>(w)};
+}
+constexpr ModelPointF kCatmullRomPointsF[kGaussPoints] = {
+    single(kCatmullRomPoints[0], kGaussW[0]), single(kCatmullRomPoints[1], kGaussW[1]),
+    single(kCatmullRomPoints[2], kGaussW[2]), single(kCatmullRomPoints[3], kGaussW[3])};
+constexpr ModelPointF kNaturalPointsF[kGaussPoints] = {single(kNaturalPoints[0], kGaussW[0]), single(kNaturalPoints[1], kGaussW[1]),
+                                                       single(kNaturalPoints[2], kGaussW[2]), single(kNaturalPoints[3], kGaussW[3])};
 
 enum Phase { kBefore = 0, kSpan = 1, kAfter = 2 };
 
 // offsets[0..n) = 0..n − 1 ordered by value[offset], ties by offset (a stable sort). D̃ ≥ 0,
 // and the bits of a non-negative float order as the float does, so one sort of the packed
-// (value, offset) keys does it.
-void sort_offsets(const float* value, std::uint16_t* offsets, int n, std::vector<std::uint64_t>& keys) {
-    keys.resize(static_cast<std::size_t>(n));
-    for (int o = 0; o < n; ++o) {
+// (value, offset) keys does it. `seed` (may be null): the order of the neighbouring row,
+// whose offset o' is this row's o' + 1 (the same segment with one frame more at the shared
+// end), this row's offset 0 first: segments that share a start (or an end) keep their order
+// of D̃ from one row to the next but for a few swaps, so insertion sorts the seeded keys in
+// about linear time; one that moves more than a few keys per key is sorted.
+void sort_offsets(const float* value, std::uint16_t* offsets, int n, const std::uint16_t* seed, int seed_n,
+                  std::vector<std::uint64_t>& keys) {
+    keys.clear();
+    const auto push = [&](int o) {
         std::uint32_t bits;
         std::memcpy(&bits, &value[o], sizeof bits);
-        keys[static_cast<std::size_t>(o)] = (static_cast<std::uint64_t>(bits) << 16) | static_cast<std::uint64_t>(o);
+        keys.push_back((static_cast<std::uint64_t>(bits) << 16) | static_cast<std::uint64_t>(o));
+    };
+    if (seed == nullptr) {
+        for (int o = 0; o < n; ++o) push(o);
+    } else {
+        if (n > 0) push(0);
+        for (int r = 0; r < seed_n; ++r)
+            if (seed[r] + 1 < n) push(seed[r] + 1);
     }
-    // D̃ of the segments from (or into) one frame mostly grows with their length, so the keys
-    // come nearly sorted: insertion, unless it moves more than a few keys per key.
     std::size_t moves = 0;
     const std::size_t budget = 4 * keys.size();
     for (std::size_t a = 1; a < keys.size() && moves <= budget; ++a) {
@@ -264,40 +286,53 @@ double PlacementSolver::surrogate(int fi, int fj) const {
         }
         return static_cast<double>((part[0] + part[1]) + (part[2] + part[3]));
     }
-    // The curve models: every lane's length first (two lanes at a time where SSE2 is), then
-    // the same sum in lane order as a lane at a time would add it.
-    double* len = lane_len_.data();
+    // The curve models, in single precision as the chord: every lane's length first (four
+    // lanes at a time where SSE2 is, the rest by model_length, whose operations are the same),
+    // then the sum in lane order.
+    float* len = lane_len_.data();
+    const bool natural = model_ == Model::NaturalSpline;
+    const float h2 = static_cast<float>(static_cast<double>(fj - fi) * static_cast<double>(fj - fi) / 6.0);
+    const std::size_t i = static_cast<std::size_t>(fi) * L, j = static_cast<std::size_t>(fj) * L;
     std::size_t q = 0;
 #if (defined(__SSE2__) || defined(_M_X64)) && !defined(MONACA_NO_SIMD)
-    const std::size_t i = static_cast<std::size_t>(fi) * L, j = static_cast<std::size_t>(fj) * L;
-    const bool natural = model_ == Model::NaturalSpline;
-    const __m128d h2 = _mm_set1_pd(static_cast<double>(fj - fi) * static_cast<double>(fj - fi) / 6.0);
-    for (; q + 1 < L; q += 2) {
-        const __m128d dx = _mm_sub_pd(_mm_loadu_pd(&x_[j + q]), _mm_loadu_pd(&x_[i + q]));
-        const __m128d dy = _mm_sub_pd(_mm_loadu_pd(&y_[j + q]), _mm_loadu_pd(&y_[i + q]));
-        const __m128d fxi = _mm_loadu_pd(&fx_[i + q]), fxj = _mm_loadu_pd(&fx_[j + q]);
-        const __m128d fyi = _mm_loadu_pd(&fy_[i + q]), fyj = _mm_loadu_pd(&fy_[j + q]);
+    for (; q + 3 < L; q += 4) {
+        const __m128 dx = _mm_sub_ps(_mm_loadu_ps(&xf_[j + q]), _mm_loadu_ps(&xf_[i + q]));
+        const __m128 dy = _mm_sub_ps(_mm_loadu_ps(&yf_[j + q]), _mm_loadu_ps(&yf_[i + q]));
+        const __m128 fxi = _mm_loadu_ps(&fxf_[i + q]), fxj = _mm_loadu_ps(&fxf_[j + q]);
+        const __m128 fyi = _mm_loadu_ps(&fyf_[i + q]), fyj = _mm_loadu_ps(&fyf_[j + q]);
         // a and b scale with the segment's du (Catmull-Rom) or h²/6 (natural cubic).
-        const __m128d scale =
-            natural ? h2 : _mm_sqrt_pd(_mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy))));
-        __m128d acc = _mm_setzero_pd();
+        const __m128 scale =
+            natural ? _mm_set1_ps(h2) : _mm_sqrt_ps(_mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy))));
+        __m128 acc = _mm_setzero_ps();
         for (int g = 0; g < kGaussPoints; ++g) {
-            const ModelPoint& k = natural ? kNaturalPoints[g] : kCatmullRomPoints[g];
-            const __m128d a = _mm_mul_pd(scale, _mm_set1_pd(k.a)), b = _mm_mul_pd(scale, _mm_set1_pd(k.b));
-            // The sums in lane_length's order: (c·Δ + a·f_i) + b·f_j, natural (Δ + a·f_i) + b·f_j.
-            const __m128d cx = natural ? dx : _mm_mul_pd(_mm_set1_pd(k.c), dx);
-            const __m128d cy = natural ? dy : _mm_mul_pd(_mm_set1_pd(k.c), dy);
-            const __m128d vx = _mm_add_pd(_mm_add_pd(cx, _mm_mul_pd(a, fxi)), _mm_mul_pd(b, fxj));
-            const __m128d vy = _mm_add_pd(_mm_add_pd(cy, _mm_mul_pd(a, fyi)), _mm_mul_pd(b, fyj));
-            acc = _mm_add_pd(acc, _mm_mul_pd(_mm_set1_pd(kGaussW[g]),
-                                             _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(vx, vx), _mm_mul_pd(vy, vy)))));
+            const ModelPointF& k = natural ? kNaturalPointsF[g] : kCatmullRomPointsF[g];
+            const __m128 a = _mm_mul_ps(scale, _mm_set1_ps(k.a)), b = _mm_mul_ps(scale, _mm_set1_ps(k.b));
+            // The sums in model_length's order: (c·Δ + a·f_i) + b·f_j, natural (Δ + a·f_i) + b·f_j.
+            const __m128 cx = natural ? dx : _mm_mul_ps(_mm_set1_ps(k.c), dx);
+            const __m128 cy = natural ? dy : _mm_mul_ps(_mm_set1_ps(k.c), dy);
+            const __m128 vx = _mm_add_ps(_mm_add_ps(cx, _mm_mul_ps(a, fxi)), _mm_mul_ps(b, fxj));
+            const __m128 vy = _mm_add_ps(_mm_add_ps(cy, _mm_mul_ps(a, fyi)), _mm_mul_ps(b, fyj));
+            acc = _mm_add_ps(acc, _mm_mul_ps(_mm_set1_ps(k.w), _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(vx, vx), _mm_mul_ps(vy, vy)))));
         }
-        _mm_storeu_pd(len + q, acc);
+        _mm_storeu_ps(len + q, acc);
     }
 #endif
-    for (; q < L; ++q) len[q] = lane_length(fi, fj, q);
+    for (; q < L; ++q) {
+        const float dx = xf_[j + q] - xf_[i + q], dy = yf_[j + q] - yf_[i + q];
+        const float scale = natural ? h2 : std::sqrt(std::sqrt(dx * dx + dy * dy));
+        float acc = 0.0f;
+        for (int g = 0; g < kGaussPoints; ++g) {
+            const ModelPointF& k = natural ? kNaturalPointsF[g] : kCatmullRomPointsF[g];
+            const float a = scale * k.a, b = scale * k.b;
+            const float cx = natural ? dx : k.c * dx, cy = natural ? dy : k.c * dy;
+            const float vx = (cx + a * fxf_[i + q]) + b * fxf_[j + q];
+            const float vy = (cy + a * fyf_[i + q]) + b * fyf_[j + q];
+            acc += k.w * std::sqrt(vx * vx + vy * vy);
+        }
+        len[q] = acc;
+    }
     for (q = 0; q < L; ++q)
-        if (norm_[q] > 0.0) sum += norm_[q] * len[q];
+        if (norm_[q] > 0.0) sum += norm_[q] * static_cast<double>(len[q]);
     return sum;
 }
 
@@ -373,6 +408,8 @@ void PlacementSolver::calibrate(const std::vector<int>& frames, bool curve_model
                     fy_[static_cast<std::size_t>(f) * L + q] = v.y;
                 }
         }
+        fxf_.assign(fx_.begin(), fx_.end());
+        fyf_.assign(fy_.begin(), fy_.end());
     }
     // The model's total per lane over the placement.
     norm_.assign(L, 0.0);
@@ -534,17 +571,25 @@ void PlacementSolver::build_tables() {
         }
     }
     std::vector<std::uint64_t> keys;
+    // Per end j the segments into it (seeded by j − 1's), per start j those from it (seeded by
+    // j + 1's); a pass of one or two segments reads one state per end and one successor per
+    // start, unsorted.
     if (!d_valid)
         for (int j = 0; j < M_; ++j) {
             std::uint16_t* in = &t_.in[static_cast<std::size_t>(j) * B_];
             const int n_in = std::min(B_, j);
-            std::iota(in, in + n_in, std::uint16_t{0});
-            std::uint16_t* out = &t_.out[static_cast<std::size_t>(j) * B_];
-            const int n_out = std::min(B_, M_ - 1 - j);
-            std::iota(out, out + n_out, std::uint16_t{0});
-            if (ends_only) continue;  // one reachable state per end, one successor per start
-            sort_offsets(&t_.d[static_cast<std::size_t>(j) * B_], in, n_in, keys);
-            sort_offsets(&t_.ds[static_cast<std::size_t>(j) * B_], out, n_out, keys);
+            const int e = M_ - 1 - j;
+            std::uint16_t* out = &t_.out[static_cast<std::size_t>(e) * B_];
+            const int n_out = std::min(B_, M_ - 1 - e);
+            if (ends_only) {
+                std::iota(in, in + n_in, std::uint16_t{0});
+                std::iota(out, out + n_out, std::uint16_t{0});
+                continue;
+            }
+            sort_offsets(&t_.d[static_cast<std::size_t>(j) * B_], in, n_in, j > 0 ? in - B_ : nullptr,
+                         std::min(B_, j - 1), keys);
+            sort_offsets(&t_.ds[static_cast<std::size_t>(e) * B_], out, n_out, e + 1 < M_ ? out + B_ : nullptr,
+                         std::min(B_, M_ - 2 - e), keys);
         }
     t_.built_grid = t_.grid_id;
     t_.built_B = B_;

@@ -142,7 +142,8 @@ private:
     std::vector<double> norm_;
     std::vector<float> normf_;
     std::vector<double> fx_, fy_;
-    mutable std::vector<double> lane_len_;  // surrogate()'s per-lane lengths
+    std::vector<float> fxf_, fyf_;       // the same in single precision (surrogate)
+    mutable std::vector<float> lane_len_;  // surrogate()'s per-lane lengths
     int calibration_ = 0;                // bumps when the calibration changes
 
     double state_budget_ = kStateBudget;
