@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numeric>
 #include <sstream>
 
 namespace monaca {
@@ -679,8 +680,20 @@ void run_inbetweens(State& s) {
     // The intervals' in-betweens are independent of each other once the cameras, the joint
     // weighting and the slots are fixed, and they are most of a conversion's cost (§5.1–5.3
     // per interval): they run on `threads` workers, each taking the next interval, and every
-    // result lands in its interval's place, so the output does not depend on the count.
+    // result lands in its interval's place, so the output does not depend on the count. The
+    // costliest first, by the solver's states: length² × (in-betweens + 1), three phases for a
+    // fast interval (placement.hpp).
     std::vector<char> not_fast(static_cast<std::size_t>(K), 0);  // fast, but F1–F3 out of reach
+    std::vector<double> cost(static_cast<std::size_t>(K));
+    for (std::size_t u = 0; u < cost.size(); ++u) {
+        const double N = keys[u + 1] - keys[u];
+        cost[u] = N * N * (1.0 + jobs[u].max_count) * (jobs[u].fast ? 3.0 : 1.0);
+    }
+    std::vector<int> order(static_cast<std::size_t>(K));
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
+        return cost[static_cast<std::size_t>(x)] > cost[static_cast<std::size_t>(y)];
+    });
     detail::parallel_for(K, s.threads, [&](int i) {
         const std::size_t u = static_cast<std::size_t>(i);
         const int a = keys[u], b = keys[u + 1], N = b - a;
@@ -694,7 +707,7 @@ void run_inbetweens(State& s) {
         IntervalTiming& t = s.timing[u];
         t.inbetweens = sch.intervals[u].inbetweens;
         t.obake = sch.intervals[u].obake;
-    });
+    }, order);
     s.lap("in-betweens");
     for (int i = 0; i < K; ++i)
         if (not_fast[static_cast<std::size_t>(i)]) {

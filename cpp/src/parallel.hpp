@@ -13,26 +13,30 @@ namespace monaca {
 namespace detail {
 
 /// Calls body(0 … count − 1) on min(threads, count) threads (0 = the hardware's count), each
-/// taking the next index; an exception stops the others from starting new indices, and the
-/// one of the lowest index is rethrown, so errors are the same as in a serial run.
+/// taking the next index, in the order `order` (a permutation of 0 … count − 1; empty = 0, 1,
+/// …): the costliest items first, so that no thread is left with one long item at the end.
+/// The errors are those of a serial run in index order: after an exception only the indices
+/// below the lowest that failed still start, and that one's exception is rethrown.
 template <class Body>
-void parallel_for(int count, int threads, const Body& body) {
+void parallel_for(int count, int threads, const Body& body, const std::vector<int>& order = {}) {
     if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     threads = std::min(threads, count);
     if (threads <= 1) {
         for (int i = 0; i < count; ++i) body(i);
         return;
     }
-    std::atomic<int> next{0};
-    std::atomic<bool> failed{false};
+    std::atomic<int> next{0}, lowest_failed{count};
     std::vector<std::exception_ptr> errors(static_cast<std::size_t>(count));
     const auto work = [&] {
-        for (int i; !failed.load(std::memory_order_relaxed) && (i = next.fetch_add(1)) < count;) {
+        for (int p; (p = next.fetch_add(1)) < count;) {
+            const int i = order.empty() ? p : order[static_cast<std::size_t>(p)];
+            if (i > lowest_failed.load(std::memory_order_relaxed)) continue;
             try {
                 body(i);
             } catch (...) {
                 errors[static_cast<std::size_t>(i)] = std::current_exception();
-                failed = true;
+                for (int low = lowest_failed.load(); i < low && !lowest_failed.compare_exchange_weak(low, i);) {
+                }
             }
         }
     };

@@ -1,10 +1,10 @@
 find_package(doctest CONFIG REQUIRED)
-# One test file per public header (and test_int128.cpp for a private one); all linked into one runner, registered per file so
+# One test file per public header (and test_int128.cpp, test_parallel.cpp for private ones); all linked into one runner, registered per file so
 # ctest reports each area separately.
 file(GLOB MONACA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(monaca_tests main.cpp ${MONACA_TEST_SOURCES})
 target_link_libraries(monaca_tests PRIVATE monaca doctest::doctest nlohmann_json::nlohmann_json)
-# test_int128.cpp checks a private header of the core (cpp/src/int128.hpp).
+# test_int128.cpp and test_parallel.cpp check private headers of the core (cpp/src).
 target_include_directories(monaca_tests PRIVATE ${CMAKE_SOURCE_DIR}/cpp/src)
 target_compile_definitions(monaca_tests PRIVATE
   MONACA_SHARED_MOCAP="${CMAKE_SOURCE_DIR}/../shared/mocap")
