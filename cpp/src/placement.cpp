@@ -723,6 +723,11 @@ void PlacementSolver::extend(int layers) {
     const double ratio = rule_.max_ratio / mu;
     const double share = rule_.omission * mu;
     const double inf = std::numeric_limits<double>::infinity();
+    // The candidates of one (phase, end): at most B.
+    for (auto* buffer : {&cand_d_, &cand_f_, &suffix_f_}) buffer->resize(static_cast<std::size_t>(B_));
+    cand_o_.resize(static_cast<std::size_t>(B_));
+    suffix_at_.resize(static_cast<std::size_t>(B_));
+    std::size_t candidates = 0;
     for (int m = layers_; m < layers; ++m) {
         next_.assign(static_cast<std::size_t>(phases_) * MB, kInf);
         const bool last = m + 1 == max_layers_;
@@ -738,13 +743,11 @@ void PlacementSolver::extend(int layers) {
         // start passes the previous pivot (each candidate is in one such part), and the part
         // from the pivot on, a running minimum. Ties go to the later candidate (larger D̃).
         auto transition = [&](int j, int from, int to, double lo_mul, double hi_mul, auto allowed) {
-            const std::size_t n = cand_d_.size();
+            const std::size_t n = candidates;
             const float* cand_d = cand_d_.data();
             const float* cand_f = cand_f_.data();
             std::size_t lo_at = 0, hi_at = 0, pivot = 0, run_at = 0;
             float run = kInf;
-            suffix_f_.resize(n);
-            suffix_at_.resize(n);
             // The pass's last layer is read only by its terminal: the one successor (j, N).
             const std::uint16_t into_end = static_cast<std::uint16_t>(M_ - 2 - j);
             const std::uint16_t* out = last ? &into_end : &t_.out[static_cast<std::size_t>(j) * B_];
@@ -814,9 +817,6 @@ void PlacementSolver::extend(int layers) {
                 // The reachable segments ending at j, in increasing D̃.
                 // Branch-free: whether a state is reachable is unpredictable.
                 const int n_in = std::min(B_, j);
-                cand_d_.resize(static_cast<std::size_t>(n_in));
-                cand_f_.resize(static_cast<std::size_t>(n_in));
-                cand_o_.resize(static_cast<std::size_t>(n_in));
                 const std::uint16_t* in = &t_.in[static_cast<std::size_t>(j) * B_];
                 const float* d = &t_.d[static_cast<std::size_t>(j) * B_];
                 std::size_t count = 0;
@@ -838,9 +838,7 @@ void PlacementSolver::extend(int layers) {
                     gather([&](int o) { return f[o]; });
                 }
                 if (count == 0) continue;
-                cand_d_.resize(count);
-                cand_f_.resize(count);
-                cand_o_.resize(count);
+                candidates = count;
                 const auto any = [](int, double) { return true; };
                 switch (rule_.kind) {
                     case SpacingRule::Kind::Tsume:
