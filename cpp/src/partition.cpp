@@ -316,8 +316,10 @@ Solved solve_count(PlacementSolver& solver, JointCurves& curves, const std::vect
     int quick_passes = 0;
     if (!use_pass && solver.coarser(kQuickStates, n + 1, phases) && solver.exact_at(n + 1, phases)) {
         solver.set_state_budget(kQuickStates);
+        solver.set_banded(rule.kind == SpacingRule::Kind::Tsume);
         Solved quick = solve_count(solver, curves, W, rule, n, even_tolerance, false, false);
         solver.set_state_budget(kStateBudget);
+        solver.set_banded(false);
         if (quick.meets && quick.count == n && quick.relaxation == Relaxation::None) return quick;
         quick_passes = quick.passes;
     }

@@ -603,6 +603,7 @@ bool PlacementSolver::begin(const SpacingRule& rule, int max_layers, double marg
     int g = 1, B = 1;
     if (max_layers < 1 || !resolution(max_layers, phases, g, B)) return false;
     const int M = (N_ + g - 1) / g + 1;
+    if (banded_) B = std::min(B, static_cast<int>(std::ceil(kBandFactor * (M - 1) / max_layers)));
     std::vector<int> frames(static_cast<std::size_t>(M));
     for (int u = 0; u < M; ++u) frames[static_cast<std::size_t>(u)] = std::min(u * g, N_);
     frames.back() = N_;

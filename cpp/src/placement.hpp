@@ -79,6 +79,10 @@ public:
     /// The budget in states of the passes begun from now on (kStateBudget unless set).
     void set_state_budget(double states) { state_budget_ = states; }
     double state_budget() const { return state_budget_; }
+    /// With `banded`, the passes begun from now on limit segments to the band of kBandFactor
+    /// × the mean segment (placement.cpp), as the budgets otherwise do only when a grid does
+    /// not fit.
+    void set_banded(bool banded) { banded_ = banded; }
     /// Whether a pass of `max_layers` under `state_budget` would fit, and be coarser than
     /// under the current budget.
     bool coarser(double state_budget, int max_layers, int phases) const;
@@ -147,6 +151,7 @@ private:
     int calibration_ = 0;                // bumps when the calibration changes
 
     double state_budget_ = kStateBudget;
+    bool banded_ = false;
     // The pass.
     SpacingRule rule_;
     double margin_ = 0.0;

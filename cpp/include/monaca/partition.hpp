@@ -38,9 +38,10 @@
 //     is solved exactly over every placement (G = N + 1, B = N) when its (n + 1)·N·(N + 1)
 //     states fit 3·10⁶ (the fast rule: three times as many states), e.g. N ≤ 321 frames with
 //     28 in-betweens, N ≤ 547 with 9. Up to 6·10⁶ states every frame still fits, but the
-//     first attempt takes every second frame and refines at every frame within three of its
-//     knots (exact over those windows), and every frame gets its turn only if no placement
-//     passes there. Beyond 6·10⁶, candidates are every g-th frame, the smallest g that fits,
+//     first attempt takes every second frame, with tsume segments of at most 8 times the
+//     mean segment (the fast rule's omitted span is long by design), and refines at every
+//     frame within three of its knots (exact over those windows); every frame and length
+//     gets its turn only if no placement passes there. Beyond 6·10⁶, candidates are every g-th frame, the smallest g that fits,
 //     refined within g − 1 of the knots. Only where even a grid does not fit (hundreds of
 //     in-betweens in one interval) are segments limited to a band of at least 8 times the
 //     mean segment. Measured on the 119 intervals dumped from the shared clips with 2 or more
