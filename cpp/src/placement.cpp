@@ -831,7 +831,17 @@ void PlacementSolver::extend(int layers) {
                         count += v < kInf;
                     }
                 };
-                if (in_place) {
+                if (m == 1) {
+                    // The first layer holds only the segments (0, j).
+                    const int o = j - 1;
+                    if (o < n_in) {
+                        const float v = cur_[static_cast<std::size_t>(from) * MB + static_cast<std::size_t>(o)];
+                        cand_d_[0] = d[o];
+                        cand_f_[0] = v;
+                        cand_o_[0] = o;
+                        count = v < kInf ? 1 : 0;
+                    }
+                } else if (in_place) {
                     const float* layer = &cur_[static_cast<std::size_t>(from) * MB];
                     gather([&](int o) { return layer[static_cast<std::size_t>(j - o - 1) * B_ + static_cast<std::size_t>(o)]; });
                 } else {
