@@ -73,14 +73,15 @@ constexpr ModelPoint kNaturalPoints[kGaussPoints] = {natural_point(kGaussX[0]), 
 struct ModelPointF {
     float c, a, b, w;
 };
-constexpr ModelPointF single(const ModelPoint& p, double w) {
+constexpr ModelPointF to_single(const ModelPoint& p, double w) {
     return {static_cast<float>(p.c), static_cast<float>(p.a), static_cast<float>(p.b), static_cast<float>(w)};
 }
 constexpr ModelPointF kCatmullRomPointsF[kGaussPoints] = {
-    single(kCatmullRomPoints[0], kGaussW[0]), single(kCatmullRomPoints[1], kGaussW[1]),
-    single(kCatmullRomPoints[2], kGaussW[2]), single(kCatmullRomPoints[3], kGaussW[3])};
-constexpr ModelPointF kNaturalPointsF[kGaussPoints] = {single(kNaturalPoints[0], kGaussW[0]), single(kNaturalPoints[1], kGaussW[1]),
-                                                       single(kNaturalPoints[2], kGaussW[2]), single(kNaturalPoints[3], kGaussW[3])};
+    to_single(kCatmullRomPoints[0], kGaussW[0]), to_single(kCatmullRomPoints[1], kGaussW[1]),
+    to_single(kCatmullRomPoints[2], kGaussW[2]), to_single(kCatmullRomPoints[3], kGaussW[3])};
+constexpr ModelPointF kNaturalPointsF[kGaussPoints] = {
+    to_single(kNaturalPoints[0], kGaussW[0]), to_single(kNaturalPoints[1], kGaussW[1]),
+    to_single(kNaturalPoints[2], kGaussW[2]), to_single(kNaturalPoints[3], kGaussW[3])};
 
 enum Phase { kBefore = 0, kSpan = 1, kAfter = 2 };
 
@@ -287,8 +288,8 @@ double PlacementSolver::surrogate(int fi, int fj) const {
         return static_cast<double>((part[0] + part[1]) + (part[2] + part[3]));
     }
     // The curve models, in single precision as the chord: every lane's length first (four
-    // lanes at a time where SSE2 is, the rest by model_length, whose operations are the same),
-    // then the sum in lane order.
+    // lanes at a time where SSE2 is, the rest lane by lane with the same operations, to the
+    // same bits), then the sum in lane order.
     float* len = lane_len_.data();
     const bool natural = model_ == Model::NaturalSpline;
     const float h2 = static_cast<float>(static_cast<double>(fj - fi) * static_cast<double>(fj - fi) / 6.0);
@@ -307,7 +308,7 @@ double PlacementSolver::surrogate(int fi, int fj) const {
         for (int g = 0; g < kGaussPoints; ++g) {
             const ModelPointF& k = natural ? kNaturalPointsF[g] : kCatmullRomPointsF[g];
             const __m128 a = _mm_mul_ps(scale, _mm_set1_ps(k.a)), b = _mm_mul_ps(scale, _mm_set1_ps(k.b));
-            // The sums in model_length's order: (c·Δ + a·f_i) + b·f_j, natural (Δ + a·f_i) + b·f_j.
+            // The sums in the lane loop's order: (c·Δ + a·f_i) + b·f_j, natural (Δ + a·f_i) + b·f_j.
             const __m128 cx = natural ? dx : _mm_mul_ps(_mm_set1_ps(k.c), dx);
             const __m128 cy = natural ? dy : _mm_mul_ps(_mm_set1_ps(k.c), dy);
             const __m128 vx = _mm_add_ps(_mm_add_ps(cx, _mm_mul_ps(a, fxi)), _mm_mul_ps(b, fxj));
@@ -378,6 +379,9 @@ double PlacementSolver::lane_length(int fi, int fj, std::size_t q) const {
 // tangents). At the calibrating placement that is the curve's own segment, so the surrogate
 // is exact there and accurate near it: the natural spline, whose segments overshoot where the
 // knot spacing changes, and long Catmull-Rom segments (few in-betweens, even spacing) need it.
+// The tables evaluate either model in single precision (they hold floats, a relative 1e-7
+// beside the model's own few 1e-4; the verdict is the exact D's, in double); the totals that
+// normalize it are summed in double.
 void PlacementSolver::calibrate(const std::vector<int>& frames, bool curve_model) {
     const std::size_t L = static_cast<std::size_t>(lanes_), F = static_cast<std::size_t>(N_) + 1;
     const int m = static_cast<int>(frames.size()) - 1;
