@@ -138,7 +138,8 @@ def test_fast_rule_declines_an_even_motion():
 def test_coarse_first_attempt_on_a_long_interval_that_fits_every_frame():
     """05_02 [1, 433], 28 in-betweens (--keyposes 1 --inbetweens 40 with the extremes): every
     frame would fit the pass budget, but with 5.4e6 states it is above the coarse first
-    attempt's 3e6 (partition.hpp "Complexity"), so every second frame and windows come first.
+    attempt's 3e6 (partition.hpp "Complexity"), so every second frame, segments of at most 8
+    mean segments (ceil(8 · 216 / 29) = 60 grid steps, 120 frames) and windows come first.
     The result meets the conditions on the exact D at the count asked, and stays far more
     faithful than even downsampling (measured: 0.75 of its stepped error)."""
     from monaca import baselines
@@ -147,6 +148,7 @@ def test_coarse_first_attempt_on_a_long_interval_that_fits_every_frame():
     N = len(X) - 1
     r = P.partition_tsume(X, 28, weights=W)
     assert r.grid == 2 and r.relaxation == "none" and r.count == 28 and tsume_ok(r)
+    assert r.band == 120
     np.testing.assert_array_equal(r.distances, P.segment_distances(X, r.frames, "catmull_rom", W))
     ds = [0, *np.asarray(baselines.downsample_frames(0, N, 28)).tolist(), N]
     assert r.stepped_error < 0.85 * P.measure_inbetweens(X, ds, weights=W).stepped_error
