@@ -48,6 +48,12 @@ double pose_distance(const Positions2D& c, int a, int b, const std::vector<doubl
 
 FastMotionResult apply_fast_motion(const Positions2D& c, int count, const FastMotionSettings& fs,
                                    const InbetweenSettings& is, const std::vector<double>& weights, int fastest) {
+    return detail::fast_motion(c, count, fs, is, weights, fastest, nullptr);
+}
+
+FastMotionResult detail::fast_motion(const Positions2D& c, int count, const FastMotionSettings& fs,
+                                     const InbetweenSettings& is, const std::vector<double>& weights, int fastest,
+                                     InbetweenResult* measured) {
     fs.validate();
     is.validate();
     const int N = c.num_frames - 1;
@@ -89,6 +95,8 @@ FastMotionResult apply_fast_motion(const Positions2D& c, int count, const FastMo
     res.relaxation = s.relaxation;
     res.conditions = detail::meets_rule(rule, s.placement, s.distances, is.even_tolerance);
     res.margin = s.margin;
+    if (measured != nullptr && !detail::is_still(c, is.still_threshold))
+        *measured = detail::measured_result(c, res.frames, res.distances, s.stepped_cost, is, rule.fastest, false);
 
     // (b) Obake: like Eq. (2), the frame farthest from both ends of the widest remaining gap.
     std::vector<int> marks{res.omitted.first, res.omitted.last};

@@ -182,6 +182,13 @@ Choice choose(const Positions2D& interval, int max_count, const InbetweenSetting
     Choice c;
     c.count.still = is_still(interval, settings.still_threshold);
     c.count.dtw_error = std::numeric_limits<double>::quiet_NaN();
+    const bool fixed = settings.count >= 0;  // a setting or a per-interval override
+    if (fixed) {
+        check_count(settings.count, N);
+        c.count.count = std::min(settings.count, limit);
+        c.count.cap_hit = c.count.count < settings.count;
+        if (!place) return c;  // known without a solver
+    }
 
     SpacingRule rule;
     rule.kind = settings.spacing == Spacing::Even ? SpacingRule::Kind::Even : SpacingRule::Kind::Tsume;
@@ -192,14 +199,10 @@ Choice choose(const Positions2D& interval, int max_count, const InbetweenSetting
     CountError err(interval, settings);
     bool use_pass = false;
 
-    if (settings.count >= 0) {  // fixed count (a setting or a per-interval override)
-        check_count(settings.count, N);
-        c.count.count = std::min(settings.count, limit);
-        c.count.cap_hit = c.count.count < settings.count;
-    } else if (c.count.still || limit < 1) {  // a still interval gets none (spec §3.5); no slot for one
+    if (!fixed && (c.count.still || limit < 1)) {  // a still interval gets none (spec §3.5); no slot for one
         c.count.count = 0;
         c.count.dtw_error = err.exact({0, N});
-    } else {
+    } else if (!fixed) {
         // One pass over the counts up to the limit (the largest that fits the budgets).
         int top = limit;
         if (!solver.fits(top + 1, 1)) {  // fits() is monotone in the number of layers
@@ -247,7 +250,6 @@ Choice choose(const Positions2D& interval, int max_count, const InbetweenSetting
         use_pass = true;
     }
     // A fixed count is known without placing it; the automatic one is checked on its solution.
-    if (!place && settings.count >= 0) return c;
     const int n = c.count.count;
     if (c.count.still) {
         c.result = still_result(interval, n, settings, kh);

@@ -3,6 +3,8 @@
 #include "monaca/baselines.hpp"
 #include "monaca/inbetween_count.hpp"
 
+#include "placement.hpp"
+
 namespace monaca::detail {
 namespace {
 
@@ -15,7 +17,11 @@ public:
         IntervalSchedule& iv = out.schedule;
         if (job.fast) {
             const InbetweenCount c = count_inbetweens(p.trajectory, job.max_count, job.inbetweens, p.weights, p.fastest);
-            FastMotionResult fm = apply_fast_motion(p.trajectory, c.count, job.fast_motion, job.inbetweens, p.weights, p.fastest);
+            // The result's measures from the solve itself (its exact D and stepped cost), as
+            // measure_inbetweens would compute them again.
+            InbetweenResult r;
+            FastMotionResult fm =
+                fast_motion(p.trajectory, c.count, job.fast_motion, job.inbetweens, p.weights, p.fastest, &r);
             iv.count_capped = c.cap_hit && job.inbetweens.count < 0;
             if (fm.applied) {
                 iv.spacing = to_string(job.inbetweens.spacing);
@@ -25,7 +31,8 @@ public:
                 for (int f : fm.obake) iv.obake.push_back(a + f);
                 iv.requested = fm.requested;
                 iv.relaxation = to_string(fm.relaxation);
-                InbetweenResult r = measure_inbetweens(p.trajectory, fm.frames, job.inbetweens, p.weights, p.fastest);
+                if (r.frames.empty())  // a still interval
+                    r = measure_inbetweens(p.trajectory, fm.frames, job.inbetweens, p.weights, p.fastest);
                 r.dtw_error = c.dtw_error;
                 r.cap_hit = c.cap_hit;
                 r.requested = fm.requested;

@@ -493,6 +493,17 @@ InbetweenResult make_result(const Solved& s, const Positions2D& interval, const 
     return r;
 }
 
+InbetweenResult measured_result(const Positions2D& interval, const std::vector<int>& frames, std::vector<double> D,
+                                double stepped_cost, const InbetweenSettings& settings, int kh, bool still) {
+    Solved s;
+    s.placement.frames = frames;
+    s.count = s.requested = static_cast<int>(frames.size()) - 2;
+    s.distances = std::move(D);
+    s.band = interval.num_frames - 1;
+    s.stepped_cost = stepped_cost;
+    return make_result(s, interval, settings, kh, still);
+}
+
 InbetweenResult still_result(const Positions2D& interval, int n, const InbetweenSettings& settings, int kh) {
     Solved s;
     const int N = interval.num_frames - 1;
@@ -538,15 +549,10 @@ InbetweenResult measure_inbetweens(const Positions2D& interval, const std::vecto
     const std::vector<double> W = checked_weights(interval, weights);
     const int kh = checked_fastest(interval, fastest);
     const bool still = is_still(interval, settings.still_threshold);
-    Solved s;
-    s.placement.frames = frames;
-    s.count = s.requested = static_cast<int>(frames.size()) - 2;
-    JointCurves curves(interval, settings.curve);
-    s.distances = still ? std::vector<double>(frames.size() - 1, 1.0 / static_cast<double>(frames.size() - 1))
-                        : curves.distances(frames, W);
-    s.band = interval.num_frames - 1;
-    s.stepped_cost = PlacementSolver(interval, W, settings.curve).stepped_cost(frames);
-    return make_result(s, interval, settings, kh, still);
+    std::vector<double> D = still ? std::vector<double>(frames.size() - 1, 1.0 / static_cast<double>(frames.size() - 1))
+                                  : JointCurves(interval, settings.curve).distances(frames, W);
+    return detail::measured_result(interval, frames, std::move(D),
+                                   PlacementSolver(interval, W, settings.curve).stepped_cost(frames), settings, kh, still);
 }
 
 InbetweenResult partition_tsume(const Positions2D& interval, int count, const InbetweenSettings& settings,

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "monaca/curves.hpp"
+#include "monaca/fast_motion.hpp"
 #include "monaca/partition.hpp"
 #include "monaca/types.hpp"
 
@@ -220,6 +221,15 @@ InbetweenResult make_result(const Solved& s, const Positions2D& interval, const 
                             bool still);
 /// A still interval: n evenly spaced frames, D uniform.
 InbetweenResult still_result(const Positions2D& interval, int n, const InbetweenSettings& settings, int kh);
+/// measure_inbetweens of `frames` (partition.hpp) from their D and stepped cost (a solved
+/// placement's own, when the caller has them).
+InbetweenResult measured_result(const Positions2D& interval, const std::vector<int>& frames, std::vector<double> D,
+                                double stepped_cost, const InbetweenSettings& settings, int kh, bool still);
+/// apply_fast_motion (fast_motion.hpp); where the techniques apply and the interval is not
+/// still, `measured` (if given) is set to measure_inbetweens of the result's frames, from the
+/// solve's own D and stepped cost.
+FastMotionResult fast_motion(const Positions2D& c, int count, const FastMotionSettings& fs, const InbetweenSettings& is,
+                             const std::vector<double>& weights, int fastest, InbetweenResult* measured);
 
 }  // namespace detail
 }  // namespace monaca
