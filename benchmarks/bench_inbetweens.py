@@ -202,7 +202,9 @@ def spacing_table() -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="skip the 10,000-frame splice")
-    ap.add_argument("--repeat", type=int, default=3)
+    # Whole commands differ by a few milliseconds in a quarter of a second of process start,
+    # reading and writing: fewer runs than this and the shared machine's noise decides them.
+    ap.add_argument("--repeat", type=int, default=9)
     args = ap.parse_args()
     print(f"## In-between engine (issue 15)\n\n{versions()}\n")
     print(whole_commands(args.repeat, args.quick) + "\n")
