@@ -121,6 +121,20 @@ def whole_commands(repeat: int, quick: bool) -> str:
     ]
     if not quick:
         rows.append([f"{n_spliced} frames of 05_02 + 05_13 spliced", f"{t[names[5]]:.2f} s", "—", "—", "< 10 s"])
+    # The conversions alone, in this process: a command's few milliseconds of in-betweens sit
+    # in a quarter of a second of start-up, reading and writing.
+    m = monaca.read_bvh(str(CLIP))
+    for extremes, label in ((False, "`--no-keyposes-extremes`"), (True, "extremes on")):
+        s = monaca.Settings({"keyposes": {"count": 1, "extremes": extremes}, "inbetweens": {"count": 40}})
+        best = {method: float("inf") for method in ("monaca", "morishima")}
+        for _ in range(5 * repeat):
+            for method in best:
+                t0 = time.perf_counter()
+                monaca.convert(m, s, method=method)
+                best[method] = min(best[method], time.perf_counter() - t0)
+        rows.append([f"the same conversion in one process, {label} (fastest of {5 * repeat}, interleaved)",
+                     f"{best['monaca'] * 1e3:.1f} ms", f"{best['morishima'] * 1e3:.1f} ms (Morishima)",
+                     f"{best['monaca'] / best['morishima']:.2f}", "—"])
     return ("### Whole commands (`monaca convert`, a process each)\n\n" + load_note() + "\n\n" +
             markdown_table(["case", "MoNACA", "baseline, same run", "ratio", "target"], rows))
 
