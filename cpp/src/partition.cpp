@@ -1,5 +1,3 @@
-#include <cstdio>
-#include <cstdlib>
 // The in-between solver's verdict loop and relaxation (partition.hpp's file comment), and the
 // public tsume / even entry points. The dynamic programme itself is placement.cpp.
 #include "monaca/partition.hpp"
@@ -351,14 +349,12 @@ Solved solve_count(PlacementSolver& solver, JointCurves& curves, const std::vect
             have_pass = true;
         }
         if (!solver.placement(n, last)) {
-            if (std::getenv("MONACA_DEBUG")) std::fprintf(stderr, "attempt %d: no placement (n=%d, alloc %d)\n", a, n, rule.allocation);
             last.frames.clear();
             break;
         }
         out.grid = solver.grid();
         out.band = solver.band();
         std::vector<double> D = curves.distances(last.frames, W);
-        if (std::getenv("MONACA_DEBUG")) { std::fprintf(stderr, "attempt %d margin %.3f grid %d band %d alloc %d meets %d D:", a, margin_of(a), solver.grid(), solver.band(), rule.allocation, (int)meets_rule(rule, last, D, even_tolerance)); for (double d : D) std::fprintf(stderr, " %.3f", d); std::fprintf(stderr, " span %d\n", last.span); }
         if (!meets_rule(rule, last, D, even_tolerance)) continue;
         // On a grid: refine at every frame within a grid step of its solution, and again
         // around each refinement until it stops moving (each window pass is exact over its

@@ -131,7 +131,7 @@ private:
     CurveType curve_;
     std::vector<int> identical_;
     std::vector<double> x_, y_;          // (N + 1) × lanes
-    std::vector<float> xf_, yf_;         // the same less frame 0's, lanes padded to 4 (chord surrogate)
+    std::vector<float> xf_, yf_;         // the same less frame 0's, in single precision (surrogate)
     std::vector<double> weight_;         // Σ W_j of the lane's joints
     std::vector<double> multiplicity_;   // joints in the lane
     // Prefix sums of the objective: S1 per lane and coordinate, S2 and |C|² per frame; the
