@@ -813,7 +813,13 @@ void PlacementSolver::extend(int layers) {
         // in the L1 cache and their pages in the TLB. A larger one is first copied by end.
         const bool in_place = static_cast<double>(cur_.size()) * sizeof(float) <= kInPlaceBytes;
         if (!in_place) index_by_end();
-        for (int j = m; j < M_ - 1; ++j) {
+        // The layer's states end at most m·B candidates in (every segment spans at most B);
+        // those ending more than (max_layers − m)·B before the last candidate reach it in no
+        // pass's layer, nor in any terminal of fewer layers.
+        const long long reach_back = static_cast<long long>(max_layers_ - m) * B_;
+        const int j_first = static_cast<int>(std::max<long long>(m, M_ - 1 - reach_back));
+        const int j_last = static_cast<int>(std::min<long long>(M_ - 2, static_cast<long long>(m) * B_));
+        for (int j = j_first; j <= j_last; ++j) {
             const int fj = t_.frame[static_cast<std::size_t>(j)];
             for (int from = 0; from < phases_; ++from) {
                 // The fast rule's segments before the span end before k_h; the span and those
