@@ -12,7 +12,10 @@ the interval's length L and the count n, and what it draws against the baselines
      (target ≤ 3);
    * a 10,000-frame file of shared takes spliced end to end (05_02 and 05_13, one subject,
      one hierarchy; their synthetic T-pose frames and the root's jump back at each seam
-     included): MoNACA, default settings (target < 10 s).
+     included): MoNACA, default settings (target < 10 s);
+   * the two 05_02 conversions again in this process (``monaca.convert``, interleaved, the
+     fastest of 5 × --repeat): the engines' difference without a process's start-up,
+     reading and writing, which are most of a command's time.
 2. Growth: ``partition_tsume`` on the longest interval of 05_02 (its 2D main joints,
    Catmull-Rom) cut to L = 250 … 1000 frames with n = 10, and at L = 1000 with n = 5 … 40;
    the exponent of time in L and in n between the ends, with the solver's resolution

@@ -8,8 +8,9 @@
 // margin μ on its inequalities. For a fixed j both the candidates i (sorted by D̃(i, j)) and
 // the successors k (sorted by D̃(j, k)) are visited in increasing order and the window moves
 // monotonically, so the best predecessor of every successor is a sliding-window minimum
-// (a monotone deque): O(B) per j and transition instead of O(B²). The segments' D̃ need not
-// be monotone in the frames; only their order is used.
+// (suffix minima before a pivot, a running minimum after it; extend()): O(B) per j and
+// transition instead of O(B²). The segments' D̃ need not be monotone in the frames; only
+// their order is used.
 #include "placement.hpp"
 
 #include "monaca/error.hpp"
