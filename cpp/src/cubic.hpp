@@ -8,8 +8,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <queue>
 #include <vector>
+
+#if (defined(__SSE2__) || defined(_M_X64)) && !defined(MONACA_NO_SIMD)
+#include <emmintrin.h>
+#define MONACA_CUBIC_SSE2 1
+#endif
 
 namespace monaca {
 namespace detail {
@@ -19,7 +25,6 @@ template <class Point>
 struct Cubic {
     Point c0, c1, c2, c3;
     Point at(double s) const { return c0 + s * (c1 + s * (c2 + s * c3)); }
-    Point velocity(double s) const { return c1 + s * (2.0 * c2 + 3.0 * s * c3); }
 };
 
 /// Second derivatives (with respect to frame time) at the knots of the natural cubic spline
@@ -140,14 +145,22 @@ struct QuadPiece {
     bool operator<(const QuadPiece& o) const { return error < o.error; }
 };
 
+// `f(s, out, n)` evaluates the integrand at the n parameters s[0..n) at once (cubic_speeds).
 template <class F>
 QuadPiece gauss_kronrod15(const F& f, double a, double b) {
     const double center = 0.5 * (a + b), half = 0.5 * (b - a);
-    const double fc = f(center);
-    double kronrod = kWgk[7] * fc, gauss = kWg[3] * fc;
+    // The nodes in pairs center ∓ half·x_k, then the center.
+    double s[15], v[15];
     for (int k = 0; k < 7; ++k) {
         const double dx = half * kXgk[k];
-        const double sum = f(center - dx) + f(center + dx);
+        s[2 * k] = center - dx;
+        s[2 * k + 1] = center + dx;
+    }
+    s[14] = center;
+    f(s, v, 15);
+    double kronrod = kWgk[7] * v[14], gauss = kWg[3] * v[14];
+    for (int k = 0; k < 7; ++k) {
+        const double sum = v[2 * k] + v[2 * k + 1];
         kronrod += kWgk[k] * sum;
         if (k % 2 == 1) gauss += kWg[k / 2] * sum;
     }
@@ -160,7 +173,10 @@ double integrate_adaptive(const F& f, double a, double b) {
     const QuadPiece whole = gauss_kronrod15(f, a, b);
     // Most segments are smooth enough for one rule: no heap for them.
     if (!(whole.error > kLengthRelTol * std::abs(whole.value))) return whole.value;
-    std::priority_queue<QuadPiece> pieces;
+    // Room for the pieces most integrals end with (a speed that touches zero takes 16–32).
+    std::vector<QuadPiece> storage;
+    storage.reserve(64);
+    std::priority_queue<QuadPiece> pieces(std::less<QuadPiece>(), std::move(storage));
     pieces.push(whole);
     double total = whole.value, error = whole.error;
     for (int n = 1; n < kMaxPieces && error > kLengthRelTol * std::abs(total); ++n) {
@@ -181,11 +197,36 @@ double integrate_adaptive(const F& f, double a, double b) {
     return sum;
 }
 
+/// |dP/ds| = |c1 + 2 c2 s + 3 c3 s²| of a cubic (any type with points c1, c2, c3: Cubic here,
+/// Curve's segments) at the n parameters s[0..n): the integrand of every arc length, so that
+/// Algorithm 1's D and Curve's lengths are the same numbers. A 2D cubic's speeds go two at a
+/// time through SSE2 with the scalar expression's operations in its order (to the bit where
+/// the compiler does not fuse multiply-adds, as in the default x86-64 build); the arc lengths
+/// of the verdicts were a fifth of a long interval's solve.
+template <class C>
+void cubic_speeds(const C& c, const double* s, double* out, int n) {
+    int i = 0;
+#ifdef MONACA_CUBIC_SSE2
+    if constexpr (decltype(c.c1)::length() == 2) {
+        const __m128d c1x = _mm_set1_pd(c.c1.x), c1y = _mm_set1_pd(c.c1.y);
+        const __m128d c2x = _mm_set1_pd(2.0 * c.c2.x), c2y = _mm_set1_pd(2.0 * c.c2.y);
+        const __m128d c3x = _mm_set1_pd(c.c3.x), c3y = _mm_set1_pd(c.c3.y), three = _mm_set1_pd(3.0);
+        for (; i + 2 <= n; i += 2) {
+            const __m128d t = _mm_loadu_pd(s + i), u = _mm_mul_pd(three, t);
+            const __m128d vx = _mm_add_pd(c1x, _mm_mul_pd(t, _mm_add_pd(c2x, _mm_mul_pd(u, c3x))));
+            const __m128d vy = _mm_add_pd(c1y, _mm_mul_pd(t, _mm_add_pd(c2y, _mm_mul_pd(u, c3y))));
+            _mm_storeu_pd(out + i, _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(vx, vx), _mm_mul_pd(vy, vy))));
+        }
+    }
+#endif
+    for (; i < n; ++i) out[i] = glm::length(c.c1 + s[i] * (2.0 * c.c2 + 3.0 * s[i] * c.c3));
+}
+
 /// Arc length of a segment between local parameters s0 ≤ s1 (|dP/ds| integrated over s is
 /// the arc length itself).
-template <class Point>
-double cubic_length(const Cubic<Point>& c, double s0 = 0.0, double s1 = 1.0) {
-    return integrate_adaptive([&c](double s) { return glm::length(c.velocity(s)); }, s0, s1);
+template <class C>
+double cubic_length(const C& c, double s0 = 0.0, double s1 = 1.0) {
+    return integrate_adaptive([&c](const double* s, double* out, int n) { cubic_speeds(c, s, out, n); }, s0, s1);
 }
 
 }  // namespace detail

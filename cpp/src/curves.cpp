@@ -131,12 +131,7 @@ std::vector<typename Curve<D>::Point> Curve<D>::sample(const std::vector<double>
 
 template <int D>
 double Curve<D>::integrate_speed(int segment, double s0, double s1) const {
-    const Cubic& c = segments_[static_cast<std::size_t>(segment)];
-    // |dP/ds| integrated over s is the arc length itself (ds·|dP/ds| = |dP|).
-    const auto speed_s = [&c](double s) {
-        return glm::length(c.c1 + s * (2.0 * c.c2 + 3.0 * s * c.c3));
-    };
-    return detail::integrate_adaptive(speed_s, s0, s1);
+    return detail::cubic_length(segments_[static_cast<std::size_t>(segment)], s0, s1);
 }
 
 template <int D>

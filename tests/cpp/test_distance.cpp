@@ -148,6 +148,29 @@ TEST_CASE("segment lengths stay accurate where a joint turns back (error-bounded
     }
 }
 
+TEST_CASE("cubic_speeds: the batched integrand is the scalar |c1 + 2 c2 s + 3 c3 s²| to the bit") {
+    // cubic.hpp (private) evaluates 2D speeds two at a time where SSE2 is; the exact D, the
+    // public Curve's lengths and the scalar build (MONACA_NO_SIMD) must agree to the bit.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> coef(-3.0, 3.0), param(0.0, 1.0);
+    for (int trial = 0; trial < 200; ++trial) {
+        detail::Cubic<Vec2> c{{coef(rng), coef(rng)}, {coef(rng), coef(rng)}, {coef(rng), coef(rng)},
+                              {coef(rng), coef(rng)}};
+        if (trial % 10 == 0) c.c1 = Vec2(0.0);  // a speed that touches zero at s = 0
+        double s[15], out[15];
+        for (double& x : s) x = param(rng);
+        s[0] = 0.0;
+        s[14] = 1.0;
+        const int n = 1 + trial % 15;  // odd and even counts
+        detail::cubic_speeds(c, s, out, n);
+        for (int i = 0; i < n; ++i) {
+            const double t = s[i];
+            const Vec2 v = c.c1 + t * (2.0 * c.c2 + 3.0 * t * c.c3);
+            CHECK(out[i] == std::sqrt(v.x * v.x + v.y * v.y));
+        }
+    }
+}
+
 TEST_CASE("adjacent_ratio: the not-extreme measure of Eq. (2)") {
     CHECK(adjacent_ratio({}) == 1.0);
     CHECK(adjacent_ratio({1.0}) == 1.0);
