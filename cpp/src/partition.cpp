@@ -334,7 +334,11 @@ Solved solve_count(PlacementSolver& solver, JointCurves& curves, const std::vect
     // The first pass models the natural cubic as a spline from the start (its segments are far
     // from their chords); Catmull-Rom and linear start on chords; every recalibration models
     // the curve.
-    if (!reuse) solver.calibrate(evenly_spaced(N, n), spline);
+    if (!reuse) {
+        std::vector<int> start;
+        if (rule.kind == SpacingRule::Kind::Fast) start = solver.fast_start(rule, n, first_margin);
+        solver.calibrate(start.empty() ? evenly_spaced(N, n) : start, spline);
+    }
     Placement last;
     bool have_pass = reuse;
     for (int a = 0; a < n_attempts; ++a) {

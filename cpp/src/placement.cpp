@@ -13,6 +13,7 @@
 // their order is used.
 #include "placement.hpp"
 
+#include "monaca/baselines.hpp"
 #include "monaca/error.hpp"
 
 #include "kernel.hpp"
@@ -459,6 +460,74 @@ std::vector<int> PlacementSolver::path_quantiles(int n) const {
         int f = static_cast<int>(std::lower_bound(Q.begin(), Q.end(), target) - Q.begin());
         f = std::clamp(f, frames.back() + 1, N_ - (n - s) - 1);
         frames.push_back(f);
+    }
+    frames.push_back(N_);
+    return frames;
+}
+
+// The chord model's calibration is its total per lane (calibrate), so a start is as good as
+// its totals: with the evenly spaced frames, the omitted span's chord stands in for a long
+// stretch of the path and the totals are far from those of any placement the fast rule
+// accepts, which took 05_02's fast interval three grid passes. Spans are scanned on a grid of
+// at most 64 steps each side of k_h: O(N·L + 64²·L).
+std::vector<int> PlacementSolver::fast_start(const SpacingRule& rule, int n, double margin) const {
+    const std::size_t L = static_cast<std::size_t>(lanes_);
+    const int kh = std::clamp(rule.fastest, 1, N_);
+    // The raw 2D path per lane up to each frame.
+    std::vector<double> path((static_cast<std::size_t>(N_) + 1) * L, 0.0);
+    for (int f = 1; f <= N_; ++f)
+        for (std::size_t q = 0; q < L; ++q) {
+            const std::size_t i = static_cast<std::size_t>(f) * L + q, h = i - L;
+            path[i] = path[h] + std::hypot(x_[i] - x_[h], y_[i] - y_[h]);
+        }
+    const double* total = &path[static_cast<std::size_t>(N_) * L];
+    double weight_sum = 0.0;
+    for (std::size_t q = 0; q < L; ++q)
+        if (weight_[q] > 0.0 && total[q] > 1e-12) weight_sum += weight_[q];
+    if (!(weight_sum > 0.0)) return {};
+    const int stride = std::max(1, N_ / 64);
+    std::vector<int> starts, ends;
+    for (int a = kh - 1; a >= 0; a -= stride) starts.push_back(a);
+    if (starts.back() != 0) starts.push_back(0);
+    for (int b = kh; b <= N_; b += stride) ends.push_back(b);
+    if (ends.back() != N_) ends.push_back(N_);
+    const double share = rule.omission * (1.0 + margin);
+    int best_a = -1, best_b = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int a : starts)
+        for (int b : ends) {
+            const std::size_t ia = static_cast<std::size_t>(a) * L, ib = static_cast<std::size_t>(b) * L;
+            double d = 0.0;
+            for (std::size_t q = 0; q < L; ++q) {
+                if (!(weight_[q] > 0.0 && total[q] > 1e-12)) continue;
+                const double chord = std::hypot(x_[ib + q] - x_[ia + q], y_[ib + q] - y_[ia + q]);
+                const double rest = path[ia + q] + (total[q] - path[ib + q]);
+                if (chord + rest > 0.0) d += weight_[q] * chord / (chord + rest);
+            }
+            if (!(d > share * weight_sum)) continue;
+            const double cost = objective(a, b);
+            if (cost < best) {
+                best = cost;
+                best_a = a;
+                best_b = b;
+            }
+        }
+    if (best_a < 0) return {};
+    // The allocation (allocation_ok): the in-betweens not bounding the span, split by duration.
+    const int inner = n - (best_a > 0 ? 1 : 0) - (best_b < N_ ? 1 : 0);
+    const int outside = best_a + (N_ - best_b);
+    if (inner < 0 || outside <= 0) return {};
+    const int before = static_cast<int>(std::lround(static_cast<double>(inner) * best_a / outside));
+    const int after = inner - before;
+    if (before > std::max(0, best_a - 1) || after > std::max(0, N_ - best_b - 1)) return {};
+    std::vector<int> frames{0};
+    if (best_a > 0) {
+        for (int f : downsample_frames(0, best_a, before)) frames.push_back(f);
+        frames.push_back(best_a);
+    }
+    if (best_b < N_) {
+        frames.push_back(best_b);
+        for (int f : downsample_frames(best_b, N_, after)) frames.push_back(f);
     }
     frames.push_back(N_);
     return frames;

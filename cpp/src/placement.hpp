@@ -62,6 +62,11 @@ public:
     /// The frames where the weighted, per-joint normalized raw 2D path of the interval
     /// reaches s/(n + 1), s = 1..n (keys included): a start for even spacing.
     std::vector<int> path_quantiles(int n) const;
+    /// A start for the fast rule (fast_motion.hpp): the span around k_h of least stepped cost
+    /// whose chord share, with every frame outside it a drawing, exceeds the omission share
+    /// times (1 + `margin`), and the other in-betweens evenly spaced before and after it by
+    /// the allocation; empty when no span or split qualifies.
+    std::vector<int> fast_start(const SpacingRule& rule, int n, double margin) const;
 
     /// Sets the surrogate's normalization from the curves through `frames`, and with
     /// `curve_model` its model of the curve (placement.cpp, "Surrogate").
@@ -206,7 +211,8 @@ struct Solved {
 /// Whether exact D of `p` meets `rule` (even: max/min − 1 ≤ even_tolerance).
 bool meets_rule(const SpacingRule& rule, const Placement& p, const std::vector<double>& D, double even_tolerance);
 
-/// n in-betweens under `rule`: passes of `solver` calibrated from the evenly spaced frames,
+/// n in-betweens under `rule`: passes of `solver` calibrated from the evenly spaced frames
+/// (the fast rule: from PlacementSolver::fast_start where it has one),
 /// checked on the exact D of `curves` (weights W), recalibrated and given margins as
 /// partition.hpp says, relaxed to fewer in-betweens when none passes (with `relax`;
 /// otherwise `meets` is false). With `use_pass`, the solver's current pass (same rule, same

@@ -157,7 +157,9 @@ def test_coarse_first_attempt_on_a_long_interval_that_fits_every_frame():
 def test_fast_rule_on_the_coarse_first_attempt():
     """05_02 [653, 913], fast, 15 in-betweens: the fast rule's three phases put it above the
     coarse first attempt's states too; the rule still applies at the count asked, its span
-    around k_h carrying more than half of D."""
+    around k_h carrying more than half of D. Calibrated on the fast rule's own start
+    (fast_motion.hpp), the first grid pass meets the rule: one grid pass and at most its four
+    window rounds (from evenly spaced frames it took three grid passes, seven in all)."""
     from monaca.fast_motion import apply_fast_motion
 
     X, W = load("05_02_fast_260")
@@ -166,6 +168,7 @@ def test_fast_rule_on_the_coarse_first_attempt():
     assert r.applied and r.conditions and r.count == 15 and r.relaxation == "none"
     a, b = r.omitted
     assert a < kh <= b and r.omitted_share > 0.5
+    assert r.passes <= 1 + 4
 
 
 def test_coarse_first_attempt_falls_back_to_every_frame():

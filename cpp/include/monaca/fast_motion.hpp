@@ -20,7 +20,14 @@
 // The objective is the stepped error over the whole interval, the span included, so the span
 // is as short as Eq. (3) allows (the paper widens the maximum segment only until Eq. (3)
 // holds). Fast intervals use this rule in either spacing mode: the techniques are a spacing
-// of their own.
+// of their own. The first pass is calibrated on a start of the rule's own shape rather than
+// on evenly spaced frames: the span around k_h of least stepped cost whose chord share, with
+// every frame outside it drawn, exceeds the omission share, and the other in-betweens evenly
+// spaced by F4. Measured on the shared clips' fast intervals: 05_02's [653, 913] with 15
+// in-betweens meets the rule at its first grid pass instead of its third (7.0 → 3.1 ms), and
+// over the 56 placements this changed (every curve) the stepped error is 6% lower
+// (geometric mean; 52 lower, 4 higher by at most 13%); one fast interval the rule had
+// declined now gets it.
 #pragma once
 
 #include "monaca/partition.hpp"
