@@ -173,10 +173,11 @@ PlacementSolver::PlacementSolver(const Positions2D& p, const std::vector<double>
     }
     xf_.resize(x_.size());
     yf_.resize(y_.size());
-    for (std::size_t at = 0; at < x_.size(); ++at) {
-        xf_[at] = static_cast<float>(x_[at] - x_[at % L]);
-        yf_[at] = static_cast<float>(y_[at] - y_[at % L]);
-    }
+    for (std::size_t at = 0; at < x_.size(); at += L)
+        for (std::size_t q = 0; q < L; ++q) {
+            xf_[at + q] = static_cast<float>(x_[at + q] - x_[q]);
+            yf_[at + q] = static_cast<float>(y_[at + q] - y_[q]);
+        }
     wx_.resize(x_.size());
     wy_.resize(y_.size());
     at_self_.assign(static_cast<std::size_t>(F), 0.0);
