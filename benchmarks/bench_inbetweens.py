@@ -4,7 +4,8 @@ the interval's length L and the count n, and what it draws against the baselines
     .venv/bin/python benchmarks/bench_inbetweens.py [--quick] [--repeat N]
 
 1. Whole commands (``monaca convert``, a process each, as a user runs it; median of
-   --repeat runs, interleaved so that the machine's load hits every method alike):
+   --repeat runs, interleaved so that the machine's load hits every method alike, and each
+   ratio the median of the two commands' ratios round by round):
    * cmu/cgspeed_mb/05_02.bvh ``--keyposes 1 --inbetweens 40 --no-keyposes-extremes`` (the
      issue's one long interval): MoNACA against ``--method morishima`` with the same keys
      and counts (target: ratio ≤ 1), and the same without ``--no-keyposes-extremes``;
@@ -84,12 +85,19 @@ def command(args: Sequence[str]) -> float:
     return time.perf_counter() - t0
 
 
-def commands(cases: Dict[str, List[str]], repeat: int) -> Dict[str, float]:
+def commands(cases: Dict[str, List[str]], repeat: int) -> Dict[str, List[float]]:
+    """Every case's wall times, run ``repeat`` rounds of one run each, in turn."""
     times: Dict[str, List[float]] = {name: [] for name in cases}
     for _ in range(repeat):
         for name, args in cases.items():
             times[name].append(command(args))
-    return {name: statistics.median(t) for name, t in times.items()}
+    return times
+
+
+def paired_ratio(a: Sequence[float], b: Sequence[float]) -> float:
+    """The median over rounds of a's time over b's in the same round: the shared machine's
+    load drifts over seconds, and two commands run back to back see nearly the same."""
+    return statistics.median(x / y for x, y in zip(a, b))
 
 
 def whole_commands(repeat: int, quick: bool) -> str:
@@ -112,15 +120,17 @@ def whole_commands(repeat: int, quick: bool) -> str:
     n_spliced = spliced_bvh(SPLICE, 10_000, spliced)
     if not quick:
         cases[f"monaca, {n_spliced} frames of spliced takes"] = [str(spliced), *out("d")]
-    t = commands(cases, repeat)
+    runs = commands(cases, repeat)
+    t = {name: statistics.median(v) for name, v in runs.items()}
     names = list(cases)
+    ratio = lambda a, b: f"{paired_ratio(runs[names[a]], runs[names[b]]):.2f}"  # noqa: E731
     rows = [
         ["05_02 `--keyposes 1 --inbetweens 40 --no-keyposes-extremes` (one 892-frame interval)",
-         f"{t[names[0]]:.2f} s", f"{t[names[1]]:.2f} s (Morishima)", f"{t[names[0]] / t[names[1]]:.2f}", "≤ 1"],
+         f"{t[names[0]]:.2f} s", f"{t[names[1]]:.2f} s (Morishima)", ratio(0, 1), "≤ 1"],
         ["the same, automatic count", f"{t[names[2]]:.2f} s", f"{t[names[1]]:.2f} s (Morishima, 40)",
-         f"{t[names[2]] / t[names[1]]:.2f}", "≤ 3"],
+         ratio(2, 1), "≤ 3"],
         ["05_02 `--keyposes 1 --inbetweens 40`, extremes on (five intervals, the longest 432 frames)",
-         f"{t[names[3]]:.2f} s", f"{t[names[4]]:.2f} s (Morishima)", f"{t[names[3]] / t[names[4]]:.2f}", "≤ 1"],
+         f"{t[names[3]]:.2f} s", f"{t[names[4]]:.2f} s (Morishima)", ratio(3, 4), "≤ 1"],
     ]
     if not quick:
         rows.append([f"{n_spliced} frames of 05_02 + 05_13 spliced", f"{t[names[5]]:.2f} s", "—", "—", "< 10 s"])
@@ -139,6 +149,8 @@ def whole_commands(repeat: int, quick: bool) -> str:
                      f"{best['monaca'] * 1e3:.1f} ms", f"{best['morishima'] * 1e3:.1f} ms (Morishima)",
                      f"{best['monaca'] / best['morishima']:.2f}", "—"])
     return ("### Whole commands (`monaca convert`, a process each)\n\n" + load_note() + "\n\n" +
+            f"Times: medians of {repeat} runs; ratios of whole commands: the median over the {repeat} rounds "
+            "of the two commands' ratio in the same round.\n\n" +
             markdown_table(["case", "MoNACA", "baseline, same run", "ratio", "target"], rows))
 
 

@@ -479,7 +479,8 @@ std::vector<int> PlacementSolver::fast_start(const SpacingRule& rule, int n, dou
     for (int f = 1; f <= N_; ++f)
         for (std::size_t q = 0; q < L; ++q) {
             const std::size_t i = static_cast<std::size_t>(f) * L + q, h = i - L;
-            path[i] = path[h] + std::hypot(x_[i] - x_[h], y_[i] - y_[h]);
+            const double dx = x_[i] - x_[h], dy = y_[i] - y_[h];
+            path[i] = path[h] + std::sqrt(dx * dx + dy * dy);
         }
     const double* total = &path[static_cast<std::size_t>(N_) * L];
     double weight_sum = 0.0;
@@ -501,7 +502,8 @@ std::vector<int> PlacementSolver::fast_start(const SpacingRule& rule, int n, dou
             double d = 0.0;
             for (std::size_t q = 0; q < L; ++q) {
                 if (!(weight_[q] > 0.0 && total[q] > 1e-12)) continue;
-                const double chord = std::hypot(x_[ib + q] - x_[ia + q], y_[ib + q] - y_[ia + q]);
+                const double dx = x_[ib + q] - x_[ia + q], dy = y_[ib + q] - y_[ia + q];
+                const double chord = std::sqrt(dx * dx + dy * dy);
                 const double rest = path[ia + q] + (total[q] - path[ib + q]);
                 if (chord + rest > 0.0) d += weight_[q] * chord / (chord + rest);
             }
