@@ -2,6 +2,9 @@
 // placement (F1–F4 of fast_motion.hpp) with its obake.
 #include "monaca/fast_motion.hpp"
 
+#include "kernel.hpp"     // private: segment_of
+#include "placement.hpp"  // private: PlacementSolver::fast_start
+
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -153,4 +156,47 @@ TEST_CASE("fast_reference_speed: the 99th percentile, so that a glitch frame doe
     CHECK(is_fast_interval(speed, FrameRange{480, 520}, 1.0, s));  // with the maximum as reference: not fast
     CHECK(fast_reference_speed(speed, FrameRange{600, 700}) < 1.5);
     CHECK(fast_reference_speed(speed, FrameRange{5, 4}) == 0.0);
+}
+
+TEST_CASE("fast_start: a start of the fast rule's own shape, or none") {
+    // placement.hpp (private): the span around k_h of least stepped cost whose chord share,
+    // with every frame outside it drawn, exceeds the omission share; the other in-betweens
+    // evenly spaced before and after it by duration (F4).
+    const int N = 120;
+    const Positions2D p = whip(N, 0.5);
+    detail::PlacementSolver solver(p, {}, CurveType::CatmullRom);
+    detail::SpacingRule rule;
+    rule.kind = detail::SpacingRule::Kind::Fast;
+    rule.fastest = fastest_frame(p);
+    for (int n : {2, 5, 9}) {
+        CAPTURE(n);
+        const std::vector<int> L = solver.fast_start(rule, n, 0.02);
+        REQUIRE(static_cast<int>(L.size()) == n + 2);
+        CHECK(L.front() == 0);
+        CHECK(L.back() == N);
+        CHECK(std::is_sorted(L.begin(), L.end()));
+        CHECK(std::adjacent_find(L.begin(), L.end()) == L.end());
+        // The span is the segment holding k_h; its chord share, with the path outside it
+        // drawn frame by frame, exceeds the omission share with the margin.
+        const int h = detail::segment_of(L, rule.fastest);
+        const int a = L[static_cast<std::size_t>(h)], b = L[static_cast<std::size_t>(h) + 1];
+        CHECK(a < rule.fastest);
+        CHECK(rule.fastest <= b);
+        double share = 0.0;
+        for (int j = 0; j < p.num_joints; ++j) {
+            double outside = 0.0;
+            for (int k = 1; k <= N; ++k)
+                if (k <= a || k > b) outside += glm::length(p.at(k, j) - p.at(k - 1, j));
+            const double chord = glm::length(p.at(b, j) - p.at(a, j));
+            share += chord / (chord + outside) / p.num_joints;
+        }
+        CHECK(share > 0.5 * 1.02);
+        // F4: the in-betweens that do not bound the span split by duration, within one.
+        const int inner = n - (a > 0 ? 1 : 0) - (b < N ? 1 : 0);
+        const int before = a > 0 ? h - 1 : 0;  // in-betweens strictly before the span
+        CHECK(std::abs(before - static_cast<double>(inner) * a / (a + N - b)) <= 1.0);
+    }
+    // An omission share no span can reach: no start (the caller falls back to even frames).
+    rule.omission = 0.999;
+    CHECK(solver.fast_start(rule, 5, 0.02).empty());
 }
