@@ -333,7 +333,7 @@ Solved solve_count(PlacementSolver& solver, JointCurves& curves, const std::vect
 
     // The first pass models the natural cubic as a spline from the start (its segments are far
     // from their chords); Catmull-Rom and linear start on chords; every recalibration models
-    // the curve.
+    // the curve. The fast rule's first calibration is its own start (fast_motion.hpp).
     if (!reuse) {
         std::vector<int> start;
         if (rule.kind == SpacingRule::Kind::Fast) start = solver.fast_start(rule, n, first_margin);

@@ -467,10 +467,8 @@ std::vector<int> PlacementSolver::path_quantiles(int n) const {
 }
 
 // The chord model's calibration is its total per lane (calibrate), so a start is as good as
-// its totals: with the evenly spaced frames, the omitted span's chord stands in for a long
-// stretch of the path and the totals are far from those of any placement the fast rule
-// accepts, which took 05_02's fast interval three grid passes. Spans are scanned on a grid of
-// at most 64 steps each side of k_h: O(N·L + 64²·L).
+// its totals (fast_motion.hpp says why even frames are not). Spans are scanned on a grid of
+// at most 65 frames each side of k_h: O(N·L + 65²·L).
 std::vector<int> PlacementSolver::fast_start(const SpacingRule& rule, int n, double margin) const {
     const std::size_t L = static_cast<std::size_t>(lanes_);
     const int kh = std::clamp(rule.fastest, 1, N_);

@@ -23,11 +23,13 @@
 // of their own. The first pass is calibrated on a start of the rule's own shape rather than
 // on evenly spaced frames: the span around k_h of least stepped cost whose chord share, with
 // every frame outside it drawn, exceeds the omission share, and the other in-betweens evenly
-// spaced by F4. Measured on the shared clips' fast intervals: 05_02's [653, 913] with 15
-// in-betweens meets the rule at its first grid pass instead of its third (7.0 → 3.1 ms), and
-// over the 56 placements this changed (every curve) the stepped error is 6% lower
-// (geometric mean; 52 lower, 4 higher by at most 13%); one fast interval the rule had
-// declined now gets it.
+// spaced by F4. From evenly spaced frames the chord model's totals are far from any placement
+// the rule accepts (the span's chord stands in for a long stretch of the path): measured on
+// the shared clips' fast intervals, 05_02's [653, 913] with 15 in-betweens then meets the rule
+// at its third grid pass, at more than twice the time, and from this start at its first; the
+// placements of the 56 intervals whose frames the start changes have a 6% lower stepped error
+// (geometric mean; 52 lower, 4 higher by at most 13%), and one fast interval the rule could
+// not place from even frames it places.
 #pragma once
 
 #include "monaca/partition.hpp"

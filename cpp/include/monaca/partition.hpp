@@ -21,8 +21,8 @@
 //     over segments: D̃(i, j) = Σ_j w_j · len_j(i, j) with len the segment's chord
 //     (Catmull-Rom, linear) or its natural cubic under the calibrating spline's curvature,
 //     w_j = W_j / (T_j Σ W) with T_j the same model's total over a calibrating placement
-//     (placement.cpp): first the evenly spaced frames (the fast rule: fast_motion.hpp's start).
-//     The constraints bound D̃ of a segment by a window around its
+//     (placement.cpp), first the evenly spaced frames (the fast rule: its own start,
+//     fast_motion.hpp). The constraints bound D̃ of a segment by a window around its
 //     neighbour's, so each state's best predecessor is a sliding-window minimum.
 //   Verdict on the exact D: every result is checked on Algorithm 1's D of its own curves.
 //     Every inequality carries a margin μ: Catmull-Rom and linear pass first with μ = 2%
