@@ -734,8 +734,12 @@ void PlacementSolver::start(const SpacingRule& rule, int max_layers, double marg
     build_tables();
     const std::size_t MB = static_cast<std::size_t>(M_) * B_;
     cur_.assign(static_cast<std::size_t>(phases_) * MB, kInf);
-    back_.clear();
-    back_.resize(static_cast<std::size_t>(max_layers) + 1);
+    // The backpointer layers of earlier passes are kept for their storage (a long interval's
+    // attempts and window passes: one allocation, and its page faults, per layer, not per pass).
+    if (back_.size() < static_cast<std::size_t>(max_layers) + 1) {
+        back_.resize(static_cast<std::size_t>(max_layers) + 1);
+        back_size_.resize(back_.size(), 0);
+    }
     terminal_.assign(static_cast<std::size_t>(max_layers) + 1, Terminal{kInf, -1, -1});
     // Layer 1: the first segment (0, k).
     const bool fast = rule_.kind == SpacingRule::Kind::Fast;
@@ -809,7 +813,11 @@ void PlacementSolver::extend(int layers) {
         const bool last = m + 1 == max_layers_;
         // Left uninitialized: a backpointer is read only where its state was reached.
         std::unique_ptr<std::uint16_t[]>& back_layer = back_[static_cast<std::size_t>(m) + 1];
-        back_layer.reset(new std::uint16_t[static_cast<std::size_t>(phases_) * MB]);
+        std::size_t& back_size = back_size_[static_cast<std::size_t>(m) + 1];
+        if (back_size < static_cast<std::size_t>(phases_) * MB) {
+            back_size = static_cast<std::size_t>(phases_) * MB;
+            back_layer.reset(new std::uint16_t[back_size]);
+        }
         std::uint16_t* back = back_layer.get();
         // One transition from the reachable candidates of (phase `from`, end j), in increasing
         // D̃: window [x·lo, x·hi] on D̃(i, j) for x = D̃(j, k); `allowed(k, x)` filters the

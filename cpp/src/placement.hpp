@@ -182,6 +182,7 @@ private:
     // Layer values (current and next), backpointers per layer, best terminal per layer.
     std::vector<float> cur_, next_, by_end_;
     std::vector<std::unique_ptr<std::uint16_t[]>> back_;
+    std::vector<std::size_t> back_size_;  // entries each back_ layer holds
     struct Terminal {
         float value;
         int phase, offset;
