@@ -4,8 +4,9 @@ the interval's length L and the count n, and what it draws against the baselines
     .venv/bin/python benchmarks/bench_inbetweens.py [--quick] [--repeat N]
 
 1. Whole commands (``monaca convert``, a process each, as a user runs it; median of
-   --repeat runs, interleaved so that the machine's load hits every method alike, and each
-   ratio the median of the two commands' ratios round by round):
+   --repeat runs, interleaved so that the machine's load hits every method alike, every
+   other round in reverse order, and each ratio the median of the two commands' ratios
+   round by round):
    * cmu/cgspeed_mb/05_02.bvh ``--keyposes 1 --inbetweens 40 --no-keyposes-extremes`` (the
      issue's one long interval): MoNACA against ``--method morishima`` with the same keys
      and counts (target: ratio ≤ 1), and the same without ``--no-keyposes-extremes``;
@@ -86,11 +87,14 @@ def command(args: Sequence[str]) -> float:
 
 
 def commands(cases: Dict[str, List[str]], repeat: int) -> Dict[str, List[float]]:
-    """Every case's wall times, run ``repeat`` rounds of one run each, in turn."""
+    """Every case's wall times, ``repeat`` rounds of one run each, in turn, every other round
+    in reverse order: a command run right after another is not always the same one (measured:
+    MoNACA always first in its pair read 1.01 where alternating reads 0.99)."""
     times: Dict[str, List[float]] = {name: [] for name in cases}
-    for _ in range(repeat):
-        for name, args in cases.items():
-            times[name].append(command(args))
+    names = list(cases)
+    for r in range(repeat):
+        for name in names if r % 2 == 0 else names[::-1]:
+            times[name].append(command(cases[name]))
     return times
 
 
@@ -233,7 +237,7 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="skip the 10,000-frame splice")
     # Whole commands differ by a few milliseconds in a quarter of a second of process start,
     # reading and writing: fewer runs than this and the shared machine's noise decides them.
-    ap.add_argument("--repeat", type=int, default=9)
+    ap.add_argument("--repeat", type=int, default=15)
     args = ap.parse_args()
     print(f"## In-between engine (issue 15)\n\n{versions()}\n")
     print(whole_commands(args.repeat, args.quick) + "\n")
