@@ -549,10 +549,10 @@ InbetweenResult measure_inbetweens(const Positions2D& interval, const std::vecto
     const std::vector<double> W = checked_weights(interval, weights);
     const int kh = checked_fastest(interval, fastest);
     const bool still = is_still(interval, settings.still_threshold);
+    const PlacementSolver solver(interval, W, settings.curve);
     std::vector<double> D = still ? std::vector<double>(frames.size() - 1, 1.0 / static_cast<double>(frames.size() - 1))
-                                  : JointCurves(interval, settings.curve).distances(frames, W);
-    return detail::measured_result(interval, frames, std::move(D),
-                                   PlacementSolver(interval, W, settings.curve).stepped_cost(frames), settings, kh, still);
+                                  : JointCurves(interval, settings.curve, solver.identical()).distances(frames, W);
+    return detail::measured_result(interval, frames, std::move(D), solver.stepped_cost(frames), settings, kh, still);
 }
 
 InbetweenResult partition_tsume(const Positions2D& interval, int count, const InbetweenSettings& settings,

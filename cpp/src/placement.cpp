@@ -435,23 +435,31 @@ void PlacementSolver::calibrate(const std::vector<int>& frames, bool curve_model
     ++calibration_;
 }
 
-std::vector<int> PlacementSolver::path_quantiles(int n) const {
+std::vector<double> PlacementSolver::lane_paths() const {
     const std::size_t L = static_cast<std::size_t>(lanes_);
-    std::vector<double> Q(static_cast<std::size_t>(N_) + 1, 0.0), path(L, 0.0), total(L, 0.0);
+    std::vector<double> path((static_cast<std::size_t>(N_) + 1) * L, 0.0);
     for (int f = 1; f <= N_; ++f)
         for (std::size_t q = 0; q < L; ++q) {
             const std::size_t i = static_cast<std::size_t>(f) * L + q, h = i - L;
-            total[q] += std::hypot(x_[i] - x_[h], y_[i] - y_[h]);
+            const double dx = x_[i] - x_[h], dy = y_[i] - y_[h];
+            path[i] = path[h] + std::sqrt(dx * dx + dy * dy);
         }
+    return path;
+}
+
+std::vector<int> PlacementSolver::path_quantiles(int n) const {
+    const std::size_t L = static_cast<std::size_t>(lanes_);
+    const std::vector<double> path = lane_paths();
+    const double* total = &path[static_cast<std::size_t>(N_) * L];
+    std::vector<double> Q(static_cast<std::size_t>(N_) + 1, 0.0);
     double wsum = 0.0;
     for (std::size_t q = 0; q < L; ++q)
         if (weight_[q] > 0.0 && total[q] > 1e-12) wsum += weight_[q];
     for (int f = 1; f <= N_; ++f) {
         double v = 0.0;
         for (std::size_t q = 0; q < L; ++q) {
-            const std::size_t i = static_cast<std::size_t>(f) * L + q, h = i - L;
-            path[q] += std::hypot(x_[i] - x_[h], y_[i] - y_[h]);
-            if (weight_[q] > 0.0 && total[q] > 1e-12) v += weight_[q] * path[q] / total[q];
+            const double at = path[static_cast<std::size_t>(f) * L + q];
+            if (weight_[q] > 0.0 && total[q] > 1e-12) v += weight_[q] * at / total[q];
         }
         Q[static_cast<std::size_t>(f)] = wsum > 0.0 ? v / wsum : static_cast<double>(f) / N_;
     }
@@ -472,14 +480,7 @@ std::vector<int> PlacementSolver::path_quantiles(int n) const {
 std::vector<int> PlacementSolver::fast_start(const SpacingRule& rule, int n, double margin) const {
     const std::size_t L = static_cast<std::size_t>(lanes_);
     const int kh = std::clamp(rule.fastest, 1, N_);
-    // The raw 2D path per lane up to each frame.
-    std::vector<double> path((static_cast<std::size_t>(N_) + 1) * L, 0.0);
-    for (int f = 1; f <= N_; ++f)
-        for (std::size_t q = 0; q < L; ++q) {
-            const std::size_t i = static_cast<std::size_t>(f) * L + q, h = i - L;
-            const double dx = x_[i] - x_[h], dy = y_[i] - y_[h];
-            path[i] = path[h] + std::sqrt(dx * dx + dy * dy);
-        }
+    const std::vector<double> path = lane_paths();
     const double* total = &path[static_cast<std::size_t>(N_) * L];
     double weight_sum = 0.0;
     for (std::size_t q = 0; q < L; ++q)

@@ -116,6 +116,8 @@ public:
 
 private:
     using Index = std::size_t;
+    /// The raw 2D path of each lane from frame 0 to each frame, path[f·lanes + q].
+    std::vector<double> lane_paths() const;
     double surrogate(int fi, int fj) const;
     double lane_length(int fi, int fj, std::size_t lane) const;
     double cross_at(int f, int mid) const;
